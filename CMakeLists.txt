@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.18)
+project(airgrain VERSION 0.1.0 LANGUAGES CXX C)
+
+# ---- options -------------------------------------------------------------------------------------
+option(AIRGRAIN_WITH_OPENMP "Thread the DEM loops with OpenMP" ON)
+option(AIRGRAIN_WITH_MPI "Use MPI where deal.II offers it (optional)" OFF)
+option(AIRGRAIN_WITH_CUDA "Build CUDA kernels (not yet used)" OFF)
+option(AIRGRAIN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(AIRGRAIN_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# ---- dependencies (Debian 12 packages) -----------------------------------------------------------
+find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II /usr/lib/cmake/deal.II)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL QUIET)
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+if(AIRGRAIN_WITH_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+if(AIRGRAIN_WITH_MPI)
+  find_package(MPI REQUIRED)
+endif()
+if(AIRGRAIN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+
+# Version string from git, for run.json.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE AIRGRAIN_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT AIRGRAIN_GIT_VERSION)
+  set(AIRGRAIN_GIT_VERSION "unknown")
+endif()
+configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+
+# Every target includes from the repository root: #include "granular/contact_laws.h".
+include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+
+add_subdirectory(core)
+add_subdirectory(granular)
+add_subdirectory(analysis)
+add_subdirectory(coupled)
+add_subdirectory(meshfree)
+add_subdirectory(vms_chain)
+if(AIRGRAIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AIRGRAIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

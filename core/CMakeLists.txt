@@ -1,0 +1,19 @@
+# core: run-time shared by every executable (parameters, output, checkpoints, progress, timers,
+# effects, images).
+add_library(airgrain_core STATIC
+  command_line.cc
+  hdf5_file.cc
+  image.cc
+  json_writer.cc
+  parameters.cc
+  progress.cc
+  run_directory.cc
+  series_csv.cc
+  signals.cc
+  time_function.cc
+  timers.cc
+  xdmf.cc)
+target_include_directories(airgrain_core SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(airgrain_core PUBLIC ${DEAL_II_TARGET_RELEASE} ${HDF5_C_LIBRARIES} PNG::PNG
+                      Threads::Threads)
+target_compile_definitions(airgrain_core PUBLIC ${HDF5_DEFINITIONS})

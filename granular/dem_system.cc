@@ -1,0 +1,461 @@
+#include "granular/dem_system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace airgrain {
+
+namespace {
+const char* name_of(NormalModel m) { return m == NormalModel::hertz ? "hertz" : "linear"; }
+const char* name_of(FrictionModel m) {
+  switch (m) {
+  case FrictionModel::coulomb: return "coulomb";
+  case FrictionModel::velocity_weakening: return "velocity-weakening (Eq. 1)";
+  case FrictionModel::rate_and_state: return "rate-and-state (aging law)";
+  }
+  return "?";
+}
+} // namespace
+
+// The contact kernels, one instantiation per (normal law, friction law, rolling resistance).
+template <class Normal, class Friction, bool Rolling> struct Kernels {
+  // One contact between grain i and a partner (grain j or a wall) seen from i. Returns the force on
+  // i, adds torques to ti (and, through tj_factor, the partner's torque), updates the history.
+  static inline Vec3 contact(const Normal& normal, const Friction& friction, ContactState& s,
+                             const Vec3& n, double delta, double r_eff, double m_eff,
+                             const Vec3& vr, const Vec3& wr, const Vec3& omega_rel, double dt,
+                             bool tangential_damping, double rolling_mu, Vec3& rolling_torque) {
+    // Relative velocity at the contact point: v_i - v_j + n x (r_i w_i + r_j w_j).
+    const double vn = dot(vr, n);
+    const Vec3 vt = vr - vn * n;
+    const Vec3 vtr = vt + cross(n, wr);
+    const NormalForce nf = normal(delta, r_eff, m_eff, vn);
+    const double gamma_t = tangential_damping ? nf.gamma_t : 0.0;
+    // Mindlin spring with history (LIGGGHTS tangential_model_history):
+    //   xi += v_t dt, projected on the tangent plane; F_t = -k_t xi - gamma_t v_t,
+    //   capped at mu_c |F_n| (then xi = -F_t / k_t, no damping).
+    s.shear += dt * vtr;
+    s.shear -= dot(s.shear, n) * n;
+    Vec3 ft = -nf.kt * s.shear;
+    const double slip = norm(vtr);
+    const double mu = friction.coefficient(slip, s.theta);
+    if constexpr (Friction::has_state) s.theta = friction.evolve_state(s.theta, slip, dt);
+    const double ft_max = mu * std::abs(nf.fn);
+    const double ft2 = norm2(ft);
+    s.sliding = 0;
+    if (ft2 > ft_max * ft_max) {
+      if (ft2 > 0) {
+        const double ratio = ft_max / std::sqrt(ft2);
+        ft *= ratio;
+        s.shear = (-1.0 / nf.kt) * ft;
+      } else {
+        ft = {};
+      }
+      s.sliding = 1;
+    } else {
+      ft -= gamma_t * vtr;
+    }
+    s.age += dt;
+    s.fn = nf.fn;
+    s.ft = norm(ft);
+    s.overlap = delta;
+    if constexpr (Rolling) {
+      // Constant directional torque (CDT, Zhou et al. 1999): M_r = -mu_r R* F_n w_rel/|w_rel|.
+      const double w = norm(omega_rel);
+      rolling_torque = w > 1e-12 ? (-rolling_mu * r_eff * nf.fn / w) * omega_rel : Vec3{};
+    } else {
+      (void)omega_rel;
+      (void)rolling_mu;
+      (void)rolling_torque;
+    }
+    return nf.fn * n + ft;
+  }
+
+  static void reset(ContactState& s, double theta0) {
+    s = ContactState{};
+    s.theta = theta0;
+  }
+
+  static void pairs(DemSystem& sys, const Normal& normal, const Friction& friction) {
+    Particles& p = sys.particles;
+    NeighborList& nl = sys.neighbors;
+    const double dt = sys.settings.dt;
+    const bool td = sys.settings.tangential_damping;
+    const double mur = sys.settings.rolling_friction;
+    const double theta0 = sys.settings.new_contact_theta;
+    const std::size_t n = p.n_local();
+    double max_ratio = 0;
+    std::int64_t max_id = -1;
+    std::size_t contacts = 0;
+    Vec3* __restrict x = p.x.data();
+    Vec3* __restrict f = p.f.data();
+    Vec3* __restrict tq = p.torque.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = x[i];
+      const double ri = p.radius[i];
+      for (std::uint32_t k = nl.first[i]; k < nl.first[i + 1]; ++k) {
+        const std::uint32_t j = nl.partner[k];
+        const Vec3 d = xi - x[j];
+        const double rsum = ri + p.radius[j];
+        const double r2 = norm2(d);
+        ContactState& s = nl.state[k];
+        if (r2 >= rsum * rsum) {
+          if (s.age > 0) reset(s, theta0);
+          continue;
+        }
+        const double r = std::sqrt(r2);
+        const Vec3 nrm = d * (1.0 / r);
+        const double delta = rsum - r;
+        const double rj = p.radius[j];
+        const double r_eff = ri * rj / rsum;
+        const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        const Vec3 vr = p.v[i] - p.v[j];
+        const Vec3 wr = ri * p.omega[i] + rj * p.omega[j];
+        Vec3 mr;
+        const Vec3 fij = contact(normal, friction, s, nrm, delta, r_eff, m_eff, vr, wr,
+                                 p.omega[i] - p.omega[j], dt, td, mur, mr);
+        f[i] += fij;
+        f[j] -= fij;
+        const Vec3 ft = fij - s.fn * nrm;
+        const Vec3 t = cross(nrm, ft); // torque on i: -r_i n x F_t, on j: -r_j n x F_t
+        tq[i] -= ri * t;
+        tq[j] -= rj * t;
+        if constexpr (Rolling) {
+          tq[i] += mr;
+          tq[j] -= mr;
+        }
+        ++contacts;
+        const double ratio = delta / (2 * std::min(ri, rj));
+        if (ratio > max_ratio) {
+          max_ratio = ratio;
+          max_id = p.id[i];
+        }
+      }
+    }
+    sys.diagnostics.max_overlap_ratio = max_ratio;
+    sys.diagnostics.max_overlap_id = max_id;
+    sys.diagnostics.n_contacts = contacts;
+  }
+
+  static void walls(DemSystem& sys, const Normal& normal, const Friction& friction,
+                    std::vector<Vec3>& wall_force) {
+    Particles& p = sys.particles;
+    const double dt = sys.settings.dt;
+    const bool td = sys.settings.tangential_damping;
+    const double mur = sys.settings.rolling_friction;
+    const double theta0 = sys.settings.new_contact_theta;
+    const std::size_t n = p.n_local();
+    std::size_t contacts = 0;
+    double max_ratio = sys.diagnostics.max_overlap_ratio;
+    for (std::size_t w = 0; w < sys.walls.size(); ++w) {
+      const Wall& wall = sys.walls[w];
+      ContactState* st = sys.wall_state.data() + w * n;
+      Vec3 total{};
+      for (std::size_t i = 0; i < n; ++i) {
+        double delta;
+        Vec3 nrm;
+        if (!wall.touches(p.x[i], p.radius[i], delta, nrm)) {
+          if (st[i].age > 0) reset(st[i], theta0);
+          continue;
+        }
+        const double ri = p.radius[i];
+        Vec3 mr;
+        const Vec3 fi = contact(normal, friction, st[i], nrm, delta, ri, p.mass[i],
+                                p.v[i] - wall.velocity, ri * p.omega[i], p.omega[i], dt, td, mur,
+                                mr);
+        p.f[i] += fi;
+        total -= fi;
+        const Vec3 ft = fi - st[i].fn * nrm;
+        p.torque[i] -= ri * cross(nrm, ft);
+        if constexpr (Rolling) p.torque[i] += mr;
+        ++contacts;
+        const double ratio = delta / (2 * ri);
+        if (ratio > max_ratio) {
+          max_ratio = ratio;
+          sys.diagnostics.max_overlap_id = p.id[i];
+        }
+      }
+      wall_force[w] = total;
+    }
+    sys.diagnostics.max_overlap_ratio = max_ratio;
+    sys.diagnostics.n_wall_contacts = contacts;
+  }
+};
+
+namespace {
+
+template <class Normal, class Friction, bool Rolling>
+void pair_entry(DemSystem& s);
+template <class Normal, class Friction, bool Rolling>
+void wall_entry(DemSystem& s);
+
+// Builds the normal-law objects for grain-grain (pp) and grain-wall (pw) contacts.
+HertzContact hertz_for(const Material& a, const Material& b, double e, bool limit) {
+  HertzContact h;
+  h.y_eff = effective_youngs_modulus(a, b);
+  h.g_eff = effective_shear_modulus(a, b);
+  h.beta = restitution_beta(e);
+  h.limit_force = limit;
+  return h;
+}
+LinearContact linear_for(double kn, double kt_over_kn, double e, bool limit) {
+  LinearContact l;
+  l.kn = kn;
+  l.kt_over_kn = kt_over_kn;
+  l.beta = restitution_beta(e);
+  l.limit_force = limit;
+  return l;
+}
+
+template <class Normal> Normal make_normal(const DemSettings& s, bool wall);
+template <> HertzContact make_normal<HertzContact>(const DemSettings& s, bool wall) {
+  return hertz_for(s.grain_material, wall ? s.wall_material : s.grain_material,
+                   s.grain_material.restitution, s.limit_normal_force);
+}
+template <> LinearContact make_normal<LinearContact>(const DemSettings& s, bool wall) {
+  return linear_for(wall ? s.linear_kn_wall : s.linear_kn, s.kt_over_kn,
+                    s.grain_material.restitution, s.limit_normal_force);
+}
+template <class Friction> Friction make_friction(const DemSettings& s);
+template <> CoulombFriction make_friction<CoulombFriction>(const DemSettings& s) {
+  return s.coulomb;
+}
+template <> VelocityWeakeningFriction make_friction<VelocityWeakeningFriction>(const DemSettings& s) {
+  return s.velocity_weakening;
+}
+template <> RateStateFriction make_friction<RateStateFriction>(const DemSettings& s) {
+  return s.rate_state;
+}
+
+template <class Normal, class Friction, bool Rolling> void pair_entry(DemSystem& s) {
+  Kernels<Normal, Friction, Rolling>::pairs(s, make_normal<Normal>(s.settings, false),
+                                            make_friction<Friction>(s.settings));
+}
+
+template <class Normal, class Friction, bool Rolling>
+void select(DemSystem::ForceFn& pair, DemSystem::ForceFn& wall);
+
+} // namespace
+
+// Wall kernels need the private wall-force buffer; a friend-accessible trampoline.
+template <class Normal, class Friction, bool Rolling> struct WallTrampoline {
+  static void run(DemSystem& s, std::vector<Vec3>& wf) {
+    Kernels<Normal, Friction, Rolling>::walls(s, make_normal<Normal>(s.settings, true),
+                                              make_friction<Friction>(s.settings), wf);
+  }
+};
+
+DemSystem::DemSystem(const DemSettings& s) : settings(s) {}
+
+void DemSystem::attach_timers(TimerTable* t) { timers_ = t; }
+
+double DemSystem::min_radius() const {
+  double r = 1e300;
+  for (std::size_t i = 0; i < particles.n_local(); ++i) r = std::min(r, particles.radius[i]);
+  return r;
+}
+double DemSystem::max_radius() const {
+  double r = 0;
+  for (std::size_t i = 0; i < particles.n_local(); ++i) r = std::max(r, particles.radius[i]);
+  return r;
+}
+double DemSystem::cutoff() const { return 2 * max_radius() + skin_; }
+
+Vec3 DemSystem::effective_gravity(double t) const {
+  if (!settings.gravity_on) return {};
+  Vec3 g = settings.gravity;
+  g.z -= settings.frame_motion.second_derivative(t);
+  return g;
+}
+
+std::string DemSystem::describe_models() const {
+  std::ostringstream os;
+  os << name_of(settings.normal_model) << " normal contact, tangential history, "
+     << name_of(settings.friction_model) << " friction";
+  if (settings.rolling_resistance) os << ", rolling resistance (constant torque)";
+  return os.str();
+}
+
+namespace {
+template <class N, class F>
+void pick(bool rolling, DemSystem::ForceFn& pf, void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
+  if (rolling) {
+    pf = &pair_entry<N, F, true>;
+    wf = &WallTrampoline<N, F, true>::run;
+  } else {
+    pf = &pair_entry<N, F, false>;
+    wf = &WallTrampoline<N, F, false>::run;
+  }
+}
+} // namespace
+
+void DemSystem::setup(bool keep_forces) {
+  if (particles.n_local() == 0) throw std::runtime_error("DemSystem::setup: no grains");
+  skin_ = settings.skin > 0 ? settings.skin : 0.3 * 2 * min_radius();
+  void (*wf)(DemSystem&, std::vector<Vec3>&) = nullptr;
+  const bool rolling = settings.rolling_resistance;
+  const bool hertz = settings.normal_model == NormalModel::hertz;
+  switch (settings.friction_model) {
+  case FrictionModel::coulomb:
+    hertz ? pick<HertzContact, CoulombFriction>(rolling, pair_kernel_, wf)
+          : pick<LinearContact, CoulombFriction>(rolling, pair_kernel_, wf);
+    break;
+  case FrictionModel::velocity_weakening:
+    hertz ? pick<HertzContact, VelocityWeakeningFriction>(rolling, pair_kernel_, wf)
+          : pick<LinearContact, VelocityWeakeningFriction>(rolling, pair_kernel_, wf);
+    break;
+  case FrictionModel::rate_and_state:
+    hertz ? pick<HertzContact, RateStateFriction>(rolling, pair_kernel_, wf)
+          : pick<LinearContact, RateStateFriction>(rolling, pair_kernel_, wf);
+    break;
+  }
+  wall_fn_ = wf;
+  if (periodic.any()) {
+    for (int d = 0; d < 3; ++d)
+      if (periodic.periodic[d] && periodic.hi[d] - periodic.lo[d] < 2.0 * cutoff())
+        throw std::runtime_error("periodic box shorter than twice the neighbour cutoff");
+  }
+  const std::size_t nw = walls.size() * particles.n_local();
+  if (wall_state.size() != nw) {
+    wall_state.assign(nw, ContactState{});
+    for (auto& s : wall_state) s.theta = settings.new_contact_theta;
+  }
+  wall_force_.assign(walls.size(), Vec3{});
+  if (timers_) {
+    using K = TimerTable::Kind;
+    t_pairs_ = timers_->add("grain contacts", K::effect, describe_models());
+    if (!walls.empty())
+      t_walls_ = timers_->add("walls", K::effect, std::to_string(walls.size()) + " walls");
+    if (settings.gravity_on)
+      t_gravity_ = timers_->add(settings.frame_motion.kind() == TimeFunction::Kind::none
+                                    ? "gravity"
+                                    : "gravity + vibration (cell frame)",
+                                K::effect);
+    if (periodic.any()) t_periodic_ = timers_->add("periodic boundaries", K::effect);
+    t_neighbor_ = timers_->add("neighbour search", K::phase);
+    t_integrate_ = timers_->add("integration", K::phase);
+  }
+  for (auto& w : walls) w.update(time);
+  std::vector<NeighborList::Record> recs =
+      restart_records_set_ ? restart_records_ : neighbors.records(particles, periodic);
+  restart_records_.clear();
+  restart_records_set_ = false;
+  particles.clear_ghosts();
+  if (periodic.any()) periodic.wrap(particles, wraps_);
+  if (periodic.any()) periodic.make_ghosts(particles, cutoff());
+  neighbors.build(particles, periodic, skin_, wraps_, settings.new_contact_theta, std::move(recs));
+  wraps_.clear();
+  if (!keep_forces) compute_forces();
+}
+
+void DemSystem::rebuild() {
+  TimerTable::Scope sc(*(timers_ ? timers_ : &dummy_timers_), timers_ ? t_neighbor_ : -1);
+  std::vector<NeighborList::Record> recs = neighbors.records(particles, periodic);
+  if (periodic.any()) {
+    periodic.wrap(particles, wraps_);
+    periodic.make_ghosts(particles, cutoff());
+  }
+  neighbors.build(particles, periodic, skin_, wraps_, settings.new_contact_theta, std::move(recs));
+  wraps_.clear();
+}
+
+void DemSystem::rebuild_neighbors() { rebuild(); }
+
+void DemSystem::initial_integrate() {
+  // Velocity Verlet, first half (as LIGGGHTS fix nve/sphere):
+  //   v += dt/2 f/m;  x += dt v;  w += dt/2 T/I.
+  const double dt = settings.dt, h = 0.5 * dt;
+  Particles& p = particles;
+  for (std::size_t i = 0; i < p.n_local(); ++i) {
+    p.v[i] += (h * p.inv_mass[i]) * p.f[i];
+    p.x[i] += dt * p.v[i];
+    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+  }
+}
+
+void DemSystem::final_integrate() {
+  const double h = 0.5 * settings.dt;
+  Particles& p = particles;
+  for (std::size_t i = 0; i < p.n_local(); ++i) {
+    p.v[i] += (h * p.inv_mass[i]) * p.f[i];
+    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+  }
+}
+
+void DemSystem::compute_forces() {
+  Particles& p = particles;
+  for (std::size_t i = 0; i < p.n_total(); ++i) {
+    p.f[i] = {};
+    p.torque[i] = {};
+  }
+  TimerTable& tt = timers_ ? *timers_ : dummy_timers_;
+  {
+    TimerTable::Scope sc(tt, timers_ ? t_pairs_ : -1);
+    pair_kernel_(*this);
+  }
+  if (periodic.any()) {
+    TimerTable::Scope sc(tt, timers_ ? t_periodic_ : -1);
+    periodic.fold_ghost_forces(p);
+  }
+  if (!walls.empty()) {
+    TimerTable::Scope sc(tt, timers_ ? t_walls_ : -1);
+    for (auto& w : walls) w.update(time);
+    wall_fn_(*this, wall_force_);
+  } else {
+    diagnostics.n_wall_contacts = 0;
+  }
+  if (settings.gravity_on) {
+    TimerTable::Scope sc(tt, timers_ ? t_gravity_ : -1);
+    const Vec3 g = effective_gravity(time);
+    for (std::size_t i = 0; i < p.n_local(); ++i) p.f[i] += p.mass[i] * g;
+  }
+}
+
+void DemSystem::step() {
+  TimerTable& tt = timers_ ? *timers_ : dummy_timers_;
+  {
+    TimerTable::Scope sc(tt, timers_ ? t_integrate_ : -1);
+    initial_integrate();
+  }
+  time += settings.dt;
+  ++step_count;
+  if (neighbors.needs_rebuild(particles)) {
+    rebuild();
+  } else if (periodic.any()) {
+    TimerTable::Scope sc(tt, timers_ ? t_periodic_ : -1);
+    periodic.update_ghosts(particles);
+  }
+  compute_forces();
+  {
+    TimerTable::Scope sc(tt, timers_ ? t_integrate_ : -1);
+    final_integrate();
+  }
+}
+
+double DemSystem::kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles.n_local(); ++i)
+    e += 0.5 * particles.mass[i] * norm2(particles.v[i]);
+  return e;
+}
+double DemSystem::rotational_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles.n_local(); ++i)
+    if (particles.inv_inertia[i] > 0) e += 0.5 * norm2(particles.omega[i]) / particles.inv_inertia[i];
+  return e;
+}
+double DemSystem::gravitational_energy(double z_ref) const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles.n_local(); ++i)
+    e -= particles.mass[i] * dot(settings.gravity, particles.x[i] - Vec3{0, 0, z_ref});
+  return e;
+}
+Vec3 DemSystem::momentum() const {
+  Vec3 m{};
+  for (std::size_t i = 0; i < particles.n_local(); ++i) m += particles.mass[i] * particles.v[i];
+  return m;
+}
+
+} // namespace airgrain
