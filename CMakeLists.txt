@@ -18,10 +18,20 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 # ---- dependencies (Debian 12 packages) -----------------------------------------------------------
 find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II /usr/lib/cmake/deal.II)
+# Import deal.II's library target with its full link interface (Trilinos, MPI, HDF5, ...).
+if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
+  include(${DEAL_II_TARGET_CONFIG})
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL QUIET)
-set(HDF5_PREFER_PARALLEL OFF)
-find_package(HDF5 REQUIRED COMPONENTS C)
+# HDF5: the build deal.II itself links (Debian: the OpenMPI flavour, headers in
+# /usr/include/hdf5/openmpi among DEAL_II_INCLUDE_DIRS), so that one libhdf5 is loaded.
+find_library(AIRGRAIN_HDF5_LIBRARY NAMES hdf5 PATHS /usr/lib/x86_64-linux-gnu/hdf5/openmpi
+             NO_DEFAULT_PATH)
+if(NOT AIRGRAIN_HDF5_LIBRARY)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+  set(AIRGRAIN_HDF5_LIBRARY ${HDF5_C_LIBRARIES})
+endif()
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 if(AIRGRAIN_WITH_OPENMP)

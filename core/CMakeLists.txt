@@ -13,7 +13,7 @@ add_library(airgrain_core STATIC
   time_function.cc
   timers.cc
   xdmf.cc)
-target_include_directories(airgrain_core SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(airgrain_core PUBLIC ${DEAL_II_TARGET_RELEASE} ${HDF5_C_LIBRARIES} PNG::PNG
+target_include_directories(airgrain_core SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
+target_link_libraries(airgrain_core PUBLIC ${DEAL_II_TARGET_RELEASE} ${AIRGRAIN_HDF5_LIBRARY} PNG::PNG
                       Threads::Threads)
-target_compile_definitions(airgrain_core PUBLIC ${HDF5_DEFINITIONS})
+target_compile_definitions(airgrain_core PUBLIC ${DEAL_II_USER_DEFINITIONS})

@@ -192,31 +192,31 @@ template <class Normal, class Friction, bool Rolling>
 void wall_entry(DemSystem& s);
 
 // Builds the normal-law objects for grain-grain (pp) and grain-wall (pw) contacts.
-HertzContact hertz_for(const Material& a, const Material& b, double e, bool limit) {
+HertzContact hertz_for(const Material& a, const Material& b, double beta, bool limit) {
   HertzContact h;
   h.y_eff = effective_youngs_modulus(a, b);
   h.g_eff = effective_shear_modulus(a, b);
-  h.beta = restitution_beta(e);
+  h.beta = beta;
   h.limit_force = limit;
   return h;
 }
-LinearContact linear_for(double kn, double kt_over_kn, double e, bool limit) {
+LinearContact linear_for(double kn, double kt_over_kn, double beta, bool limit) {
   LinearContact l;
   l.kn = kn;
   l.kt_over_kn = kt_over_kn;
-  l.beta = restitution_beta(e);
+  l.beta = beta;
   l.limit_force = limit;
   return l;
 }
 
-template <class Normal> Normal make_normal(const DemSettings& s, bool wall);
-template <> HertzContact make_normal<HertzContact>(const DemSettings& s, bool wall) {
-  return hertz_for(s.grain_material, wall ? s.wall_material : s.grain_material,
-                   s.grain_material.restitution, s.limit_normal_force);
+template <class Normal> Normal make_normal(const DemSettings& s, bool wall, double beta);
+template <> HertzContact make_normal<HertzContact>(const DemSettings& s, bool wall, double beta) {
+  return hertz_for(s.grain_material, wall ? s.wall_material : s.grain_material, beta,
+                   s.limit_normal_force);
 }
-template <> LinearContact make_normal<LinearContact>(const DemSettings& s, bool wall) {
-  return linear_for(wall ? s.linear_kn_wall : s.linear_kn, s.kt_over_kn,
-                    s.grain_material.restitution, s.limit_normal_force);
+template <> LinearContact make_normal<LinearContact>(const DemSettings& s, bool wall, double beta) {
+  return linear_for(wall ? s.linear_kn_wall : s.linear_kn, s.kt_over_kn, beta,
+                    s.limit_normal_force);
 }
 template <class Friction> Friction make_friction(const DemSettings& s);
 template <> CoulombFriction make_friction<CoulombFriction>(const DemSettings& s) {
@@ -230,7 +230,7 @@ template <> RateStateFriction make_friction<RateStateFriction>(const DemSettings
 }
 
 template <class Normal, class Friction, bool Rolling> void pair_entry(DemSystem& s) {
-  Kernels<Normal, Friction, Rolling>::pairs(s, make_normal<Normal>(s.settings, false),
+  Kernels<Normal, Friction, Rolling>::pairs(s, make_normal<Normal>(s.settings, false, s.beta()),
                                             make_friction<Friction>(s.settings));
 }
 
@@ -242,7 +242,7 @@ void select(DemSystem::ForceFn& pair, DemSystem::ForceFn& wall);
 // Wall kernels need the private wall-force buffer; a friend-accessible trampoline.
 template <class Normal, class Friction, bool Rolling> struct WallTrampoline {
   static void run(DemSystem& s, std::vector<Vec3>& wf) {
-    Kernels<Normal, Friction, Rolling>::walls(s, make_normal<Normal>(s.settings, true),
+    Kernels<Normal, Friction, Rolling>::walls(s, make_normal<Normal>(s.settings, true, s.beta()),
                                               make_friction<Friction>(s.settings), wf);
   }
 };
@@ -294,6 +294,8 @@ void pick(bool rolling, DemSystem::ForceFn& pf, void (*&wf)(DemSystem&, std::vec
 void DemSystem::setup(bool keep_forces) {
   if (particles.n_local() == 0) throw std::runtime_error("DemSystem::setup: no grains");
   skin_ = settings.skin > 0 ? settings.skin : 0.3 * 2 * min_radius();
+  beta_ = beta_for_restitution(settings.normal_model, settings.grain_material.restitution,
+                               settings.limit_normal_force, settings.restitution_mapping);
   void (*wf)(DemSystem&, std::vector<Vec3>&) = nullptr;
   const bool rolling = settings.rolling_resistance;
   const bool hertz = settings.normal_model == NormalModel::hertz;

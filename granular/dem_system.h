@@ -13,6 +13,7 @@
 #include "granular/material.h"
 #include "granular/neighbor_list.h"
 #include "granular/particles.h"
+#include "granular/restitution.h"
 #include "granular/periodic.h"
 #include "granular/walls.h"
 
@@ -35,6 +36,9 @@ struct DemSettings {
   double kt_over_kn = 2.0 / 7.0;
   bool limit_normal_force = true;
   bool tangential_damping = true;
+  // exact: beta calibrated so a head-on collision rebounds at e; liggghts: Tsuji's formula as in
+  // LIGGGHTS (for side-by-side comparisons), see granular/restitution.h.
+  RestitutionMapping restitution_mapping = RestitutionMapping::exact;
   CoulombFriction coulomb{};
   VelocityWeakeningFriction velocity_weakening{};
   RateStateFriction rate_state{};
@@ -103,6 +107,8 @@ public:
   }
 
   std::string describe_models() const;
+  // The damping constant in use (set by setup()).
+  double beta() const { return beta_; }
 
 private:
   void compute_forces();
@@ -118,6 +124,7 @@ private:
   std::vector<NeighborList::Record> restart_records_;
   bool restart_records_set_ = false;
   double skin_ = 0;
+  double beta_ = 0;
   TimerTable* timers_ = nullptr;
   int t_neighbor_ = -1, t_pairs_ = -1, t_walls_ = -1, t_integrate_ = -1, t_gravity_ = -1,
       t_periodic_ = -1;

@@ -1,0 +1,141 @@
+#include "granular/dem_state_io.h"
+
+#include "core/hdf5_file.h"
+#include "granular/contact_network.h"
+#include "granular/dem_system.h"
+
+#include <stdexcept>
+
+namespace airgrain {
+
+namespace {
+template <class T> std::vector<T> local(const std::vector<T>& a, std::size_t n) {
+  return std::vector<T>(a.begin(), a.begin() + n);
+}
+} // namespace
+
+void write_snapshot(Hdf5File& f, const DemSystem& sys, bool with_contacts) {
+  const Particles& p = sys.particles;
+  const std::size_t n = p.n_local();
+  f.write_attribute("time", sys.time);
+  f.write_attribute("step", std::int64_t(sys.step_count));
+  f.write("/id", local(p.id, n));
+  f.write("/position", local(p.x, n));
+  f.write("/radius", local(p.radius, n));
+  f.write("/velocity", local(p.v, n));
+  f.write("/angular_velocity", local(p.omega, n));
+  f.write("/force", local(p.f, n));
+  if (with_contacts) write_contact_network(contact_network(sys), f);
+}
+
+void write_checkpoint_state(Hdf5File& f, const DemSystem& sys) {
+  write_snapshot(f, sys, false);
+  const Particles& p = sys.particles;
+  const std::size_t n = p.n_local();
+  f.write("/torque", local(p.torque, n));
+  f.write("/mass", local(p.mass, n));
+  f.write("/inv_mass", local(p.inv_mass, n));
+  f.write("/inv_inertia", local(p.inv_inertia, n));
+  const auto recs = sys.contact_records();
+  std::vector<std::int64_t> lo(recs.size()), hi(recs.size());
+  std::vector<Vec3> shear(recs.size());
+  std::vector<double> num(recs.size() * 5);
+  std::vector<std::int32_t> sliding(recs.size());
+  for (std::size_t k = 0; k < recs.size(); ++k) {
+    lo[k] = recs[k].id_lo;
+    hi[k] = recs[k].id_hi;
+    const ContactState& s = recs[k].state;
+    shear[k] = s.shear;
+    num[5 * k] = s.age;
+    num[5 * k + 1] = s.theta;
+    num[5 * k + 2] = s.fn;
+    num[5 * k + 3] = s.ft;
+    num[5 * k + 4] = s.overlap;
+    sliding[k] = s.sliding;
+  }
+  f.write("/history/id_lo", lo);
+  f.write("/history/id_hi", hi);
+  f.write("/history/shear", shear);
+  f.write("/history/numbers", num);
+  f.write("/history/sliding", sliding);
+  std::vector<Vec3> wshear(sys.wall_state.size());
+  std::vector<double> wnum(sys.wall_state.size() * 5);
+  std::vector<std::int32_t> wsl(sys.wall_state.size());
+  for (std::size_t k = 0; k < sys.wall_state.size(); ++k) {
+    const ContactState& s = sys.wall_state[k];
+    wshear[k] = s.shear;
+    wnum[5 * k] = s.age;
+    wnum[5 * k + 1] = s.theta;
+    wnum[5 * k + 2] = s.fn;
+    wnum[5 * k + 3] = s.ft;
+    wnum[5 * k + 4] = s.overlap;
+    wsl[k] = s.sliding;
+  }
+  f.write("/walls/shear", wshear);
+  f.write("/walls/numbers", wnum);
+  f.write("/walls/sliding", wsl);
+  f.write_attribute("n_walls", std::int64_t(sys.walls.size()));
+}
+
+void read_checkpoint_state(const Hdf5File& f, DemSystem& sys) {
+  Particles p;
+  const auto id = f.read_int64("/id");
+  const auto x = f.read_vec3("/position");
+  const auto r = f.read_doubles("/radius");
+  const auto v = f.read_vec3("/velocity");
+  const auto w = f.read_vec3("/angular_velocity");
+  const auto force = f.read_vec3("/force");
+  const auto torque = f.read_vec3("/torque");
+  const auto m = f.read_doubles("/mass");
+  const auto im = f.read_doubles("/inv_mass");
+  const auto ii = f.read_doubles("/inv_inertia");
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    p.add(id[i], x[i], r[i], 1.0, v[i], w[i]);
+    p.f[i] = force[i];
+    p.torque[i] = torque[i];
+    p.mass[i] = m[i];
+    p.inv_mass[i] = im[i];
+    p.inv_inertia[i] = ii[i];
+  }
+  sys.particles = std::move(p);
+  sys.time = f.read_attribute_double("time");
+  sys.step_count = f.read_attribute_int64("step");
+  const auto lo = f.read_int64("/history/id_lo");
+  const auto hi = f.read_int64("/history/id_hi");
+  const auto shear = f.read_vec3("/history/shear");
+  const auto num = f.read_doubles("/history/numbers");
+  const auto sl = f.read_int32("/history/sliding");
+  std::vector<NeighborList::Record> recs(lo.size());
+  for (std::size_t k = 0; k < lo.size(); ++k) {
+    ContactState s;
+    s.shear = shear[k];
+    s.age = num[5 * k];
+    s.theta = num[5 * k + 1];
+    s.fn = num[5 * k + 2];
+    s.ft = num[5 * k + 3];
+    s.overlap = num[5 * k + 4];
+    s.sliding = sl[k];
+    recs[k] = NeighborList::Record{lo[k], hi[k], s};
+  }
+  sys.set_contact_records(std::move(recs));
+  const auto n_walls = f.read_attribute_int64("n_walls");
+  if (std::size_t(n_walls) != sys.walls.size())
+    throw std::runtime_error("checkpoint has " + std::to_string(n_walls) + " walls, scene has " +
+                             std::to_string(sys.walls.size()));
+  const auto wshear = f.read_vec3("/walls/shear");
+  const auto wnum = f.read_doubles("/walls/numbers");
+  const auto wsl = f.read_int32("/walls/sliding");
+  sys.wall_state.resize(wshear.size());
+  for (std::size_t k = 0; k < wshear.size(); ++k) {
+    ContactState& s = sys.wall_state[k];
+    s.shear = wshear[k];
+    s.age = wnum[5 * k];
+    s.theta = wnum[5 * k + 1];
+    s.fn = wnum[5 * k + 2];
+    s.ft = wnum[5 * k + 3];
+    s.overlap = wnum[5 * k + 4];
+    s.sliding = wsl[k];
+  }
+}
+
+} // namespace airgrain

@@ -1,0 +1,1 @@
+airgrain_add_test(granular_collision_test validation SOURCES collision_test.cc LIBS airgrain_granular)
