@@ -38,8 +38,9 @@ void Image::draw_sphere(double cx, double cy, double r, Rgb base) {
       if (q > 1.0) continue;
       const double dz = std::sqrt(1.0 - q);
       // Lambert shading with light from (-1, -1, 2)/sqrt(6), plus a specular highlight.
-      const double lambert = std::max(0.0, (-dx - dy + 2 * dz) / std::sqrt(6.0));
-      const double spec = std::pow(std::max(0.0, (-dx - dy + 2 * dz) / std::sqrt(6.0)), 24);
+      const double lambert = std::max(0.0, (-dx - dy + 2 * dz) * 0.40824829046386301637);
+      const double l2 = lambert * lambert, l4 = l2 * l2, l8 = l4 * l4;
+      const double spec = l8 * l8 * l8; // lambert^24
       const double s = 0.25 + 0.75 * lambert;
       auto ch = [&](std::uint8_t v) {
         return std::uint8_t(std::min(255.0, v * s + 200.0 * spec));
@@ -141,6 +142,7 @@ void Image::write_png(const std::string& path) const {
     throw std::runtime_error("libpng failed writing '" + path + "'");
   }
   png_init_io(png, f);
+  png_set_compression_level(png, 3); // fast; pictures compress well anyway
   png_set_IHDR(png, info, width_, height_, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);

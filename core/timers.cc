@@ -31,7 +31,7 @@ std::string TimerTable::report(double wall_seconds) const {
     out += kind == Kind::effect ? "active effects (share of wall time):\n"
                                 : "phases (share of wall time):\n";
     for (const auto& e : entries_) {
-      if (e.kind != kind) continue;
+      if (e.kind != kind || e.calls == 0) continue;
       std::snprintf(line, sizeof line, "  %-28s %10.3f s  %6.2f %%\n", e.name.c_str(), e.seconds,
                     wall_seconds > 0 ? 100.0 * e.seconds / wall_seconds : 0.0);
       out += line;

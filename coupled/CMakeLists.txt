@@ -1,1 +1,11 @@
-# filled by later steps
+# coupled: airgrain-cell, the coarse model of the vibrated cell (dry DEM for now; the LES air
+# comes with the air-coupling issue).
+add_library(airgrain_cell STATIC
+  cell_parameters.cc
+  cell_run.cc
+  cell_scene.cc
+  front_view.cc)
+target_link_libraries(airgrain_cell PUBLIC airgrain_granular)
+
+add_executable(airgrain-cell main.cc)
+target_link_libraries(airgrain-cell PRIVATE airgrain_cell)

@@ -11,6 +11,7 @@ namespace {
 const char* name_of(NormalModel m) { return m == NormalModel::hertz ? "hertz" : "linear"; }
 const char* name_of(FrictionModel m) {
   switch (m) {
+  case FrictionModel::none: return "no";
   case FrictionModel::coulomb: return "coulomb";
   case FrictionModel::velocity_weakening: return "velocity-weakening (Eq. 1)";
   case FrictionModel::rate_and_state: return "rate-and-state (aging law)";
@@ -32,6 +33,15 @@ template <class Normal, class Friction, bool Rolling> struct Kernels {
     const Vec3 vt = vr - vn * n;
     const Vec3 vtr = vt + cross(n, wr);
     const NormalForce nf = normal(delta, r_eff, m_eff, vn);
+    if constexpr (!Friction::tangential) {
+      (void)vt, (void)vtr, (void)friction, (void)tangential_damping, (void)omega_rel;
+      (void)rolling_mu, (void)rolling_torque, (void)wr;
+      s.age += dt;
+      s.fn = nf.fn;
+      s.ft = 0;
+      s.overlap = delta;
+      return nf.fn * n;
+    } else {
     const double gamma_t = tangential_damping ? nf.gamma_t : 0.0;
     // Mindlin spring with history (LIGGGHTS tangential_model_history):
     //   xi += v_t dt, projected on the tangent plane; F_t = -k_t xi - gamma_t v_t,
@@ -71,6 +81,7 @@ template <class Normal, class Friction, bool Rolling> struct Kernels {
       (void)rolling_torque;
     }
     return nf.fn * n + ft;
+    }
   }
 
   static void reset(ContactState& s, double theta0) {
@@ -118,10 +129,12 @@ template <class Normal, class Friction, bool Rolling> struct Kernels {
                                  p.omega[i] - p.omega[j], dt, td, mur, mr);
         f[i] += fij;
         f[j] -= fij;
-        const Vec3 ft = fij - s.fn * nrm;
-        const Vec3 t = cross(nrm, ft); // torque on i: -r_i n x F_t, on j: -r_j n x F_t
-        tq[i] -= ri * t;
-        tq[j] -= rj * t;
+        if constexpr (Friction::tangential) {
+          const Vec3 ft = fij - s.fn * nrm;
+          const Vec3 t = cross(nrm, ft); // torque on i: -r_i n x F_t, on j: -r_j n x F_t
+          tq[i] -= ri * t;
+          tq[j] -= rj * t;
+        }
         if constexpr (Rolling) {
           tq[i] += mr;
           tq[j] -= mr;
@@ -167,8 +180,10 @@ template <class Normal, class Friction, bool Rolling> struct Kernels {
                                 mr);
         p.f[i] += fi;
         total -= fi;
-        const Vec3 ft = fi - st[i].fn * nrm;
-        p.torque[i] -= ri * cross(nrm, ft);
+        if constexpr (Friction::tangential) {
+          const Vec3 ft = fi - st[i].fn * nrm;
+          p.torque[i] -= ri * cross(nrm, ft);
+        }
         if constexpr (Rolling) p.torque[i] += mr;
         ++contacts;
         const double ratio = delta / (2 * ri);
@@ -219,6 +234,7 @@ template <> LinearContact make_normal<LinearContact>(const DemSettings& s, bool 
                     s.limit_normal_force);
 }
 template <class Friction> Friction make_friction(const DemSettings& s);
+template <> NoFriction make_friction<NoFriction>(const DemSettings&) { return {}; }
 template <> CoulombFriction make_friction<CoulombFriction>(const DemSettings& s) {
   return s.coulomb;
 }
@@ -300,6 +316,10 @@ void DemSystem::setup(bool keep_forces) {
   const bool rolling = settings.rolling_resistance;
   const bool hertz = settings.normal_model == NormalModel::hertz;
   switch (settings.friction_model) {
+  case FrictionModel::none:
+    hertz ? pick<HertzContact, NoFriction>(rolling, pair_kernel_, wf)
+          : pick<LinearContact, NoFriction>(rolling, pair_kernel_, wf);
+    break;
   case FrictionModel::coulomb:
     hertz ? pick<HertzContact, CoulombFriction>(rolling, pair_kernel_, wf)
           : pick<LinearContact, CoulombFriction>(rolling, pair_kernel_, wf);
@@ -327,7 +347,8 @@ void DemSystem::setup(bool keep_forces) {
   wall_force_.assign(walls.size(), Vec3{});
   if (timers_) {
     using K = TimerTable::Kind;
-    t_pairs_ = timers_->add("grain contacts", K::effect, describe_models());
+    if (settings.grain_contacts)
+      t_pairs_ = timers_->add("grain contacts", K::effect, describe_models());
     if (!walls.empty())
       t_walls_ = timers_->add("walls", K::effect, std::to_string(walls.size()) + " walls");
     if (settings.gravity_on)
@@ -347,8 +368,7 @@ void DemSystem::setup(bool keep_forces) {
   particles.clear_ghosts();
   if (periodic.any()) periodic.wrap(particles, wraps_);
   if (periodic.any()) periodic.make_ghosts(particles, cutoff());
-  neighbors.build(particles, periodic, skin_, wraps_, settings.new_contact_theta, std::move(recs));
-  wraps_.clear();
+  build_list(std::move(recs));
   if (!keep_forces) compute_forces();
 }
 
@@ -359,7 +379,27 @@ void DemSystem::rebuild() {
     periodic.wrap(particles, wraps_);
     periodic.make_ghosts(particles, cutoff());
   }
-  neighbors.build(particles, periodic, skin_, wraps_, settings.new_contact_theta, std::move(recs));
+  build_list(std::move(recs));
+}
+
+void DemSystem::build_list(std::vector<NeighborList::Record> recs) {
+  if (settings.grain_contacts) {
+    neighbors.build(particles, periodic, skin_, wraps_, settings.new_contact_theta,
+                    std::move(recs));
+  } else { // only the displacement reference for the periodic wrap
+    neighbors.first.assign(particles.n_local() + 1, 0);
+    neighbors.partner.clear();
+    neighbors.state.clear();
+    neighbors.skin = skin_;
+    neighbors.x_at_build.assign(particles.x.begin(), particles.x.begin() + particles.n_local());
+  }
+  // Wall histories follow wrapped grains (rotational periodicity): rotate their shear.
+  if (periodic.rotational && !wraps_.empty())
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      for (std::size_t i = 0; i < particles.n_local(); ++i)
+        if (wraps_[i])
+          wall_state[w * particles.n_local() + i].shear =
+              periodic.rotate(wall_state[w * particles.n_local() + i].shear, wraps_[i]);
   wraps_.clear();
 }
 
@@ -393,9 +433,11 @@ void DemSystem::compute_forces() {
     p.torque[i] = {};
   }
   TimerTable& tt = timers_ ? *timers_ : dummy_timers_;
-  {
+  if (settings.grain_contacts) {
     TimerTable::Scope sc(tt, timers_ ? t_pairs_ : -1);
     pair_kernel_(*this);
+  } else {
+    diagnostics = DemDiagnostics{};
   }
   if (periodic.any()) {
     TimerTable::Scope sc(tt, timers_ ? t_periodic_ : -1);

@@ -26,6 +26,7 @@ struct DemSettings {
   // g_eff(t) = g - z_f''(t) e_z (for z_f = A sin wt: g + A w^2 sin(wt) e_z, DESIGN.md §3.2).
   TimeFunction frame_motion;
   bool gravity_on = true;
+  bool grain_contacts = true; // false: grains do not see each other (no neighbour search)
 
   NormalModel normal_model = NormalModel::hertz;
   FrictionModel friction_model = FrictionModel::velocity_weakening;
@@ -115,6 +116,7 @@ private:
   void initial_integrate();
   void final_integrate();
   void rebuild();
+  void build_list(std::vector<NeighborList::Record> recs);
 
   ForceFn pair_kernel_ = nullptr;
   void (*wall_fn_)(DemSystem&, std::vector<Vec3>&) = nullptr;

@@ -7,11 +7,20 @@
 
 namespace airgrain {
 
-enum class FrictionModel { coulomb, velocity_weakening, rate_and_state };
+enum class FrictionModel { none, coulomb, velocity_weakening, rate_and_state };
+
+// No friction: the tangential force is not computed at all (the scene did not ask for it).
+struct NoFriction {
+  static constexpr bool has_state = false;
+  static constexpr bool tangential = false;
+  double coefficient(double, double) const { return 0.0; }
+  double evolve_state(double state, double, double) const { return state; }
+};
 
 // Constant (Coulomb) friction: mu_c = mu.
 struct CoulombFriction {
   double mu = 0.5;
+  static constexpr bool tangential = true;
   static constexpr bool has_state = false;
   double coefficient(double /*slip_speed*/, double /*state*/) const { return mu; }
   double evolve_state(double state, double, double) const { return state; }
@@ -22,6 +31,7 @@ struct CoulombFriction {
 // V_rel the slip speed at the contact point, C the decay coefficient [s/m].
 struct VelocityWeakeningFriction {
   double mu_s = 0.6, mu_d = 0.47, decay = 10.0;
+  static constexpr bool tangential = true;
   static constexpr bool has_state = false;
   double coefficient(double slip_speed, double /*state*/) const {
     return mu_d + (mu_s - mu_d) * std::exp(-decay * slip_speed);
@@ -37,6 +47,7 @@ struct VelocityWeakeningFriction {
 // is kept in [0, mu_max].
 struct RateStateFriction {
   double mu0 = 0.47, a = 0.01, b = 0.015, v0 = 1e-3, dc = 1e-6, v_creep = 1e-6, mu_max = 2.0;
+  static constexpr bool tangential = true;
   static constexpr bool has_state = true;
   double coefficient(double slip_speed, double theta) const {
     const double v = std::max(slip_speed, v_creep);
