@@ -56,8 +56,8 @@ std::vector<std::complex<double>> correlate(const std::vector<double>& x,
   fft(a, true);
   for (std::size_t i = 0; i < n; ++i) {
     const long idx = long(i) + j_lo + long(m) - 1;
-    out[i] = (idx >= 0 && idx < long(size) && idx < long(n + m - 1)) ? a[idx]
-                                                                      : std::complex<double>(0);
+    out[i] =
+        (idx >= 0 && idx < long(size) && idx < long(n + m - 1)) ? a[idx] : std::complex<double>(0);
   }
   return out;
 }

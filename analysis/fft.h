@@ -16,9 +16,8 @@ std::size_t next_power_of_two(std::size_t n);
 void fft(std::vector<std::complex<double>>& a, bool inverse);
 
 // y_n = Σ_j x_{n+j} k_j for j = j_lo .. j_lo + kernel.size() − 1, with x = 0 outside [0, N).
-std::vector<std::complex<double>> correlate(const std::vector<double>& x,
-                                            const std::vector<std::complex<double>>& kernel,
-                                            long j_lo);
+std::vector<std::complex<double>>
+correlate(const std::vector<double>& x, const std::vector<std::complex<double>>& kernel, long j_lo);
 
 // Autocorrelation of the fluctuation δx = x − <x>: C_k = Σ_{n} δx_n δx_{n+k} / (N − k),
 // k = 0 .. max_lag.

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "analysis/fft.h"
@@ -93,7 +92,8 @@ std::vector<double> daubechies_scaling_filter(int n, bool symlet) {
   const int deg = n - 1;
   Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(deg, deg);
   const double lead = binomial(2 * n - 2, n - 1);
-  for (int i = 0; i < deg; ++i) companion(0, i) = -binomial(n - 1 + deg - 1 - i, deg - 1 - i) / lead;
+  for (int i = 0; i < deg; ++i)
+    companion(0, i) = -binomial(n - 1 + deg - 1 - i, deg - 1 - i) / lead;
   for (int i = 1; i < deg; ++i) companion(i, i - 1) = 1;
   const Eigen::VectorXcd y = Eigen::EigenSolver<Eigen::MatrixXd>(companion).eigenvalues();
   // Groups: a real root, or a conjugate pair (the member with positive imaginary part).
@@ -128,7 +128,6 @@ std::vector<double> daubechies_scaling_filter(int n, bool symlet) {
     const std::vector<cd> roots = roots_of_choice(mask);
     const double score = phase_nonlinearity(roots);
     std::vector<double> h = filter_from_roots(n, roots);
-    fprintf(stderr, "mask %u score %g h0 %g\n", mask, score, h[0]);
     if (score < best_score - 1e-12) {
       best_score = score;
       best = h;
@@ -193,7 +192,8 @@ ScalingAndWavelet orthogonal_wavelet(const std::vector<double>& h, int levels) {
     double v = 0;
     for (int k = 0; k < L; ++k) {
       const long idx = 2 * i - long(k) * per_unit;
-      if (idx >= 0 && idx < long(phi.size())) v += double((k % 2) ? -1 : 1) * h[L - 1 - k] * phi[idx];
+      if (idx >= 0 && idx < long(phi.size()))
+        v += double((k % 2) ? -1 : 1) * h[L - 1 - k] * phi[idx];
     }
     psi[i] = std::sqrt(2.0) * v;
   }
@@ -209,7 +209,9 @@ MotherWavelet parse_mother_wavelet(const std::string& name) {
   throw std::invalid_argument("unknown wavelet '" + name + "' (allowed: sym7, morlet)");
 }
 
-std::string to_string(MotherWavelet w) { return w == MotherWavelet::symlet7 ? "sym7" : "morlet"; }
+std::string to_string(MotherWavelet w) {
+  return w == MotherWavelet::symlet7 ? "sym7" : "morlet";
+}
 
 std::complex<double> morlet(double t) {
   return std::pow(M_PI, -0.25) * std::exp(cd(0, morlet_omega0 * t)) * std::exp(-0.5 * t * t);
@@ -288,7 +290,8 @@ std::vector<double> scale_averaged_power(const Scalogram& s, double a_lo, double
   for (std::size_t j = 0; j < s.scales.size(); ++j) {
     if (s.scales[j] < a_lo || s.scales[j] > a_hi) continue;
     any = true;
-    for (std::size_t n = 0; n < e.size(); ++n) e[n] += std::norm(s.coefficients[j][n]) / s.scales[j];
+    for (std::size_t n = 0; n < e.size(); ++n)
+      e[n] += std::norm(s.coefficients[j][n]) / s.scales[j];
   }
   if (!any) throw std::invalid_argument("scale_averaged_power: no scale in the band");
   return e;

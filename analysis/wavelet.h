@@ -52,8 +52,8 @@ std::complex<double> morlet(double t);
 
 struct Scalogram {
   MotherWavelet wavelet = MotherWavelet::symlet7;
-  double dt = 1;                                        // s
-  std::vector<double> scales;                           // a, s
+  double dt = 1;                                               // s
+  std::vector<double> scales;                                  // a, s
   std::vector<std::vector<std::complex<double>>> coefficients; // [scale][sample]
   // Equivalent Fourier period of a scale: 1.033 a for Morlet with ω₀ = 6 (T&C Table 1); for sym7
   // a / f_c with f_c the centre frequency of ψ (the peak of |ψ̂|).
