@@ -2,9 +2,12 @@
 """Reference continuous-wavelet coefficients for tests/analysis/test_signals.cc.
 
 Independent of analysis/wavelet.cc: the symlet-7 filter and wavelet function come from
-PyWavelets (Debian package python3-pywt, 1.1.1: pywt.Wavelet('sym7').rec_lo and .wavefun(level=10),
-its successive-approximation cascade), the Morlet wavelet from its closed form, and the transform
-is a direct sum in numpy (the C++ code uses an FFT correlation):
+PyWavelets (Debian package python3-pywt, 1.1.1: pywt.Wavelet('sym7').rec_lo and .wavefun, its
+successive-approximation cascade, whose pointwise error halves with each level; levels 13 and 14
+are combined by Richardson extrapolation, psi = 2 psi_14 - psi_13, which agrees with the exact
+dyadic values to ~4e-6), the Morlet wavelet from its closed form, and the transform is a direct
+sum in numpy over the whole record (the C++ code uses an FFT correlation and truncates Morlet at
+|t| <= 6a):
 
     W(a, t_n) = (dt / sqrt(a)) * sum_m x_m conj(psi((t_m - t_n) / a)).
 
@@ -28,7 +31,9 @@ with open('sym7_filter.csv', 'w') as f:
     for k, v in enumerate(w.rec_lo):
         f.write('%d,%.17g\n' % (k, v))
 
-_, psi_s, grid = w.wavefun(level=10)
+_, psi_13, grid = w.wavefun(level=13)
+_, psi_14, _ = w.wavefun(level=14)
+psi_s = 2 * psi_14[::2] - psi_13
 
 
 def sym7(u):
