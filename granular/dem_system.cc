@@ -21,7 +21,7 @@ const char* name_of(FrictionModel m) {
 } // namespace
 
 // The contact kernels, one instantiation per (normal law, friction law, rolling resistance).
-template <class Normal, class Friction, bool Rolling> struct Kernels {
+template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kernels {
   // One contact between grain i and a partner (grain j or a wall) seen from i. Returns the force on
   // i, adds torques to ti (and, through tj_factor, the partner's torque), updates the history.
   static inline Vec3 contact(const Normal& normal, const Friction& friction, ContactState& s,
@@ -43,29 +43,45 @@ template <class Normal, class Friction, bool Rolling> struct Kernels {
       return nf.fn * n;
     } else {
     const double gamma_t = tangential_damping ? nf.gamma_t : 0.0;
-    // Mindlin spring with history (LIGGGHTS tangential_model_history):
-    //   xi += v_t dt, projected on the tangent plane; F_t = -k_t xi - gamma_t v_t,
-    //   capped at mu_c |F_n| (then xi = -F_t / k_t, no damping).
+    // Mindlin spring with history: xi += v_t dt, projected on the tangent plane.
     s.shear += dt * vtr;
     s.shear -= dot(s.shear, n) * n;
-    Vec3 ft = -nf.kt * s.shear;
     const double slip = norm(vtr);
     const double mu = friction.coefficient(slip, s.theta);
     if constexpr (Friction::has_state) s.theta = friction.evolve_state(s.theta, slip, dt);
     const double ft_max = mu * std::abs(nf.fn);
-    const double ft2 = norm2(ft);
     s.sliding = 0;
-    if (ft2 > ft_max * ft_max) {
-      if (ft2 > 0) {
-        const double ratio = ft_max / std::sqrt(ft2);
-        ft *= ratio;
+    Vec3 ft;
+    if constexpr (CapTotal) {
+      // Coulomb cap on the whole tangential force:
+      //   F_t = -k_t xi - gamma_t v_t;  |F_t| > mu_c F_n: F_t *= mu_c F_n/|F_t|, xi = -F_t/k_t
+      // (the spring is left holding the capped force, so steady sliding stays at the cap; storing
+      // xi = -(F_t + gamma_t v_t)/k_t as LAMMPS does lets the next step fall below it).
+      ft = -nf.kt * s.shear - gamma_t * vtr;
+      const double ft2 = norm2(ft);
+      if (ft2 > ft_max * ft_max) {
+        ft *= ft2 > 0 ? ft_max / std::sqrt(ft2) : 0.0;
         s.shear = (-1.0 / nf.kt) * ft;
-      } else {
-        ft = {};
+        s.sliding = 1;
       }
-      s.sliding = 1;
     } else {
-      ft -= gamma_t * vtr;
+      // LIGGGHTS 3.x tangential_model_history: the spring alone is capped,
+      //   F_t = -k_t xi; |F_t| > mu_c F_n: F_t *= mu_c F_n/|F_t|, xi = -F_t/k_t;
+      //   else F_t -= gamma_t v_t (the dashpot is not capped, so at contact onset the tangential
+      //   impulse can exceed mu_c times the normal one).
+      ft = -nf.kt * s.shear;
+      const double ft2 = norm2(ft);
+      if (ft2 > ft_max * ft_max) {
+        if (ft2 > 0) {
+          ft *= ft_max / std::sqrt(ft2);
+          s.shear = (-1.0 / nf.kt) * ft;
+        } else {
+          ft = {};
+        }
+        s.sliding = 1;
+      } else {
+        ft -= gamma_t * vtr;
+      }
     }
     s.age += dt;
     s.fn = nf.fn;
@@ -201,10 +217,6 @@ template <class Normal, class Friction, bool Rolling> struct Kernels {
 
 namespace {
 
-template <class Normal, class Friction, bool Rolling>
-void pair_entry(DemSystem& s);
-template <class Normal, class Friction, bool Rolling>
-void wall_entry(DemSystem& s);
 
 // Builds the normal-law objects for grain-grain (pp) and grain-wall (pw) contacts.
 HertzContact hertz_for(const Material& a, const Material& b, double beta, bool limit) {
@@ -245,20 +257,18 @@ template <> RateStateFriction make_friction<RateStateFriction>(const DemSettings
   return s.rate_state;
 }
 
-template <class Normal, class Friction, bool Rolling> void pair_entry(DemSystem& s) {
-  Kernels<Normal, Friction, Rolling>::pairs(s, make_normal<Normal>(s.settings, false, s.beta()),
+template <class Normal, class Friction, bool Rolling, bool CapTotal> void pair_entry(DemSystem& s) {
+  Kernels<Normal, Friction, Rolling, CapTotal>::pairs(s, make_normal<Normal>(s.settings, false, s.beta()),
                                             make_friction<Friction>(s.settings));
 }
 
-template <class Normal, class Friction, bool Rolling>
-void select(DemSystem::ForceFn& pair, DemSystem::ForceFn& wall);
 
 } // namespace
 
 // Wall kernels need the private wall-force buffer; a friend-accessible trampoline.
-template <class Normal, class Friction, bool Rolling> struct WallTrampoline {
+template <class Normal, class Friction, bool Rolling, bool CapTotal> struct WallTrampoline {
   static void run(DemSystem& s, std::vector<Vec3>& wf) {
-    Kernels<Normal, Friction, Rolling>::walls(s, make_normal<Normal>(s.settings, true, s.beta()),
+    Kernels<Normal, Friction, Rolling, CapTotal>::walls(s, make_normal<Normal>(s.settings, true, s.beta()),
                                               make_friction<Friction>(s.settings), wf);
   }
 };
@@ -288,22 +298,32 @@ Vec3 DemSystem::effective_gravity(double t) const {
 
 std::string DemSystem::describe_models() const {
   std::ostringstream os;
-  os << name_of(settings.normal_model) << " normal contact, tangential history, "
+  os << name_of(settings.normal_model) << " normal contact, tangential history ("
+     << (settings.tangential_cap == TangentialCap::total ? "total force capped"
+                                                         : "LIGGGHTS spring cap")
+     << "), "
      << name_of(settings.friction_model) << " friction";
   if (settings.rolling_resistance) os << ", rolling resistance (constant torque)";
   return os.str();
 }
 
 namespace {
-template <class N, class F>
-void pick(bool rolling, DemSystem::ForceFn& pf, void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
-  if (rolling) {
-    pf = &pair_entry<N, F, true>;
-    wf = &WallTrampoline<N, F, true>::run;
+template <class N, class F, bool Rolling>
+void pick_cap(bool cap_total, DemSystem::ForceFn& pf,
+              void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
+  if (cap_total) {
+    pf = &pair_entry<N, F, Rolling, true>;
+    wf = &WallTrampoline<N, F, Rolling, true>::run;
   } else {
-    pf = &pair_entry<N, F, false>;
-    wf = &WallTrampoline<N, F, false>::run;
+    pf = &pair_entry<N, F, Rolling, false>;
+    wf = &WallTrampoline<N, F, Rolling, false>::run;
   }
+}
+template <class N, class F>
+void pick(bool rolling, bool cap_total, DemSystem::ForceFn& pf,
+          void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
+  if (rolling) pick_cap<N, F, true>(cap_total, pf, wf);
+  else pick_cap<N, F, false>(cap_total, pf, wf);
 }
 } // namespace
 
@@ -315,22 +335,23 @@ void DemSystem::setup(bool keep_forces) {
   void (*wf)(DemSystem&, std::vector<Vec3>&) = nullptr;
   const bool rolling = settings.rolling_resistance;
   const bool hertz = settings.normal_model == NormalModel::hertz;
+  const bool cap = settings.tangential_cap == TangentialCap::total;
   switch (settings.friction_model) {
   case FrictionModel::none:
-    hertz ? pick<HertzContact, NoFriction>(rolling, pair_kernel_, wf)
-          : pick<LinearContact, NoFriction>(rolling, pair_kernel_, wf);
+    hertz ? pick<HertzContact, NoFriction>(rolling, cap, pair_kernel_, wf)
+          : pick<LinearContact, NoFriction>(rolling, cap, pair_kernel_, wf);
     break;
   case FrictionModel::coulomb:
-    hertz ? pick<HertzContact, CoulombFriction>(rolling, pair_kernel_, wf)
-          : pick<LinearContact, CoulombFriction>(rolling, pair_kernel_, wf);
+    hertz ? pick<HertzContact, CoulombFriction>(rolling, cap, pair_kernel_, wf)
+          : pick<LinearContact, CoulombFriction>(rolling, cap, pair_kernel_, wf);
     break;
   case FrictionModel::velocity_weakening:
-    hertz ? pick<HertzContact, VelocityWeakeningFriction>(rolling, pair_kernel_, wf)
-          : pick<LinearContact, VelocityWeakeningFriction>(rolling, pair_kernel_, wf);
+    hertz ? pick<HertzContact, VelocityWeakeningFriction>(rolling, cap, pair_kernel_, wf)
+          : pick<LinearContact, VelocityWeakeningFriction>(rolling, cap, pair_kernel_, wf);
     break;
   case FrictionModel::rate_and_state:
-    hertz ? pick<HertzContact, RateStateFriction>(rolling, pair_kernel_, wf)
-          : pick<LinearContact, RateStateFriction>(rolling, pair_kernel_, wf);
+    hertz ? pick<HertzContact, RateStateFriction>(rolling, cap, pair_kernel_, wf)
+          : pick<LinearContact, RateStateFriction>(rolling, cap, pair_kernel_, wf);
     break;
   }
   wall_fn_ = wf;

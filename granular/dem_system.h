@@ -19,6 +19,10 @@
 
 namespace airgrain {
 
+// How the Coulomb limit applies to the tangential force: to spring + dashpot together (physical
+// Coulomb, as LAMMPS) or to the spring alone (LIGGGHTS 3.x, for side-by-side comparisons).
+enum class TangentialCap { total, liggghts };
+
 struct DemSettings {
   double dt = 1e-6;
   Vec3 gravity{0, 0, -9.81};
@@ -37,6 +41,7 @@ struct DemSettings {
   double kt_over_kn = 2.0 / 7.0;
   bool limit_normal_force = true;
   bool tangential_damping = true;
+  TangentialCap tangential_cap = TangentialCap::total;
   // exact: beta calibrated so a head-on collision rebounds at e; liggghts: Tsuji's formula as in
   // LIGGGHTS (for side-by-side comparisons), see granular/restitution.h.
   RestitutionMapping restitution_mapping = RestitutionMapping::exact;
