@@ -2,4 +2,6 @@ airgrain_add_test(granular_collision_test validation SOURCES collision_test.cc L
 airgrain_add_test(granular_energy_test validation SOURCES energy_test.cc LIBS airgrain_granular)
 airgrain_add_test(granular_incline_test validation SOURCES incline_test.cc LIBS airgrain_granular)
 airgrain_add_test(granular_oblique_impact_test validation SOURCES oblique_impact_test.cc LIBS airgrain_granular)
-airgrain_add_test(granular_liggghts_crosscheck_test validation SOURCES liggghts_crosscheck_test.cc liggghts_runner.cc LIBS airgrain_granular)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts_crosscheck_test.cc)
+  airgrain_add_test(granular_liggghts_crosscheck_test validation SOURCES liggghts_crosscheck_test.cc liggghts_runner.cc LIBS airgrain_granular)
+endif()
