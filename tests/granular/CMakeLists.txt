@@ -5,3 +5,5 @@ airgrain_add_test(granular_oblique_impact_test validation SOURCES oblique_impact
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts_crosscheck_test.cc)
   airgrain_add_test(granular_liggghts_crosscheck_test validation SOURCES liggghts_crosscheck_test.cc liggghts_runner.cc LIBS airgrain_granular)
 endif()
+airgrain_add_test(granular_friction_law_test validation SOURCES friction_law_test.cc LIBS airgrain_granular)
+airgrain_add_test(granular_neighbor_list_test unit SOURCES neighbor_list_test.cc LIBS airgrain_granular)
