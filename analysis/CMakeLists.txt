@@ -1,6 +1,7 @@
 # analysis: chains, Schulz fits, fractal dimensions, stress and viscosity, velocity distributions,
 # wavelet bursts, image analysis and plots (DESIGN.md §3.7), and airgrain-analyze.
 add_library(airgrain_analysis STATIC
+  analyze_app.cc
   box_counting.cc
   bursts.cc
   chains.cc
@@ -10,6 +11,7 @@ add_library(airgrain_analysis STATIC
   image_analysis.cc
   linear_fit.cc
   plot.cc
+  run_input.cc
   power_law.cc
   schulz_fit.cc
   snapshot.cc
@@ -18,3 +20,6 @@ add_library(airgrain_analysis STATIC
   velocity_distribution.cc
   wavelet.cc)
 target_link_libraries(airgrain_analysis PUBLIC airgrain_core Eigen3::Eigen)
+
+add_executable(airgrain-analyze airgrain_analyze.cc)
+target_link_libraries(airgrain-analyze PRIVATE airgrain_analysis)

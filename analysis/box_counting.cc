@@ -113,7 +113,14 @@ BoxCount box_count_points(const std::vector<Vec3>& points, int dimension,
     }
     return double(best);
   };
-  const double r_max = opt.max_size > 0 ? opt.max_size : extent / 8;
+  // Default top: extent/8, or for small sets with a given bottom at least three sides below half
+  // the extent.
+  const double r_max =
+      opt.max_size > 0
+          ? opt.max_size
+          : std::max(extent / 8, opt.min_size > 0 ? std::min(extent / 2, opt.min_size * opt.ratio *
+                                                                             opt.ratio * 1.0001)
+                                                  : 0.0);
   BoxCount b;
   if (opt.min_size > 0) {
     for (int k = 0; k < 64; ++k) {

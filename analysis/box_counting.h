@@ -10,7 +10,9 @@
 //
 // Default range (a bound ≤ 0): images from 1 pixel to min(width, height)/8; points from extent/8
 // down to the side where the count reaches a tenth of the points. Sides above 1/8 of the extent
-// are left out because there the count is dominated by how the set's ends fall on the grid.
+// are left out because there the count is dominated by how the set's ends fall on the grid
+// (for a small point set with a given R_min the top is raised to R_min ratio², at most half the
+// extent, so that three sides remain).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

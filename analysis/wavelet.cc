@@ -264,9 +264,11 @@ Scalogram continuous_wavelet_transform(const std::vector<double>& x, double dt,
     std::vector<cd> kernel;
     long j_lo;
     if (w == MotherWavelet::symlet7) {
-      j_lo = long(std::ceil(psi.support_begin() * a / dt));
-      const long j_hi = long(std::floor(psi.support_end() * a / dt));
-      for (long j = j_lo; j <= j_hi; ++j) kernel.push_back(psi(double(j) * dt / a));
+      // ψ centred on b: its support [0, 13] shifted by its midpoint 6.5.
+      const double c = 0.5 * (psi.support_begin() + psi.support_end());
+      j_lo = long(std::ceil((psi.support_begin() - c) * a / dt));
+      const long j_hi = long(std::floor((psi.support_end() - c) * a / dt));
+      for (long j = j_lo; j <= j_hi; ++j) kernel.push_back(psi(double(j) * dt / a + c));
       out.fourier_periods.push_back(a / fc);
     } else {
       const long half = long(std::ceil(6.0 * a / dt));

@@ -5,7 +5,9 @@
 //
 //   W(a, b) = (1/√a) ∫ x(t) ψ*((t − b)/a) dt  ≈  (Δt/√a) Σ_n x_n ψ*((t_n − b)/a),
 //
-// evaluated at every sample time b = t_n, with x = 0 outside the record.
+// evaluated at every sample time b = t_n, with x = 0 outside the record. The symlet, supported
+// on [0, 13], is used centred, ψ(u + 6.5), so that W(a, b) describes the signal around t = b as
+// the Morlet coefficients do.
 //
 // The symlet filter is computed here, not tabulated: the Daubechies polynomial
 // P(y) = Σ_{k<N} C(N−1+k, k) y^k with y = sin²(ω/2) gives |Q(e^{iω})|², each root y_r gives a

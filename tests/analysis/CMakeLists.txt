@@ -10,3 +10,7 @@ airgrain_add_test(analysis_signals validation SOURCES test_signals.cc LIBS airgr
 target_compile_definitions(analysis_signals PRIVATE
                            AIRGRAIN_ANALYSIS_TEST_DATA="${ANALYSIS_TEST_DATA}")
 airgrain_add_test(analysis_images validation SOURCES test_images.cc LIBS airgrain_analysis)
+airgrain_add_test(analysis_cli unit SOURCES test_analyze_cli.cc LIBS airgrain_analysis)
+add_dependencies(analysis_cli airgrain-analyze)
+target_compile_definitions(analysis_cli PRIVATE
+                           AIRGRAIN_ANALYZE_EXE="$<TARGET_FILE:airgrain-analyze>")

@@ -9,7 +9,9 @@ dyadic values to ~4e-6), the Morlet wavelet from its closed form, and the transf
 sum in numpy over the whole record (the C++ code uses an FFT correlation and truncates Morlet at
 |t| <= 6a):
 
-    W(a, t_n) = (dt / sqrt(a)) * sum_m x_m conj(psi((t_m - t_n) / a)).
+    W(a, t_n) = (dt / sqrt(a)) * sum_m x_m conj(psi((t_m - t_n) / a)),
+
+with the symlet centred on its support [0, 13], psi(u + 6.5), as analysis/wavelet.h defines it.
 
 Run from this folder:  /usr/bin/python3 make_wavelet_reference.py
 Writes sym7_filter.csv and cwt_reference.csv.
@@ -37,7 +39,7 @@ psi_s = 2 * psi_14[::2] - psi_13
 
 
 def sym7(u):
-    return np.interp(u, grid, psi_s, left=0.0, right=0.0)
+    return np.interp(u + 6.5, grid, psi_s, left=0.0, right=0.0)
 
 
 def morlet(u):
