@@ -706,9 +706,11 @@ Section run_velocities(const VelocityJob& j, const Output& out, const std::strin
                  fmt(cs.gaussian.mean, "%.8g"), fmt(cs.gaussian.std, "%.8g"),
                  fmt(cs.student_t.location, "%.8g"), fmt(cs.student_t.scale, "%.8g"),
                  fmt(cs.student_t.nu, "%.6g"), fmt(cs.student_t.nu_error, "%.3g")});
+    const bool at_bound = cs.student_t.nu < 0.51 || cs.student_t.nu > 999;
     s.lines.push_back(std::string("C_") + comp[k] + ": std " + fmt(cs.std) + " m/s, kurtosis " +
                       fmt(cs.kurtosis, "%.3f") +
-                      ", Student t nu = " + pm(cs.student_t.nu, cs.student_t.nu_error));
+                      ", Student t nu = " + pm(cs.student_t.nu, cs.student_t.nu_error) +
+                      (at_bound ? " (at the search bound [0.5, 1000])" : ""));
   }
   s.lines.push_back("samples: " + std::to_string(c.size()) + " from " +
                     std::to_string(j.snapshots.size()) +
@@ -907,8 +909,8 @@ struct ImageJob {
 };
 
 const std::vector<std::string> image_options{
-    "grains", "background-radius", "closing-radius", "pixel-size", "R0",   "gap",
-    "H0",     "circumference",     "min-void",       "crop",       "views"};
+    "grains", "background-radius", "closing-radius", "grain-radius", "pixel-size", "R0",   "gap",
+    "H0",     "circumference",     "tilt-span",      "min-void",     "crop",       "views"};
 
 // Rendered front views carry a text label at the top and a floor band at the bottom: drop the
 // rows down to the label's bottom, and the uniform rows at the bottom.
@@ -939,14 +941,23 @@ ImageJob prepare_images(const Args& a) {
   ImageJob j;
   BedImageOptions& o = j.options;
   o.grains_bright = a.choice("grains", "bright", {"bright", "dark"}) == "bright";
-  o.background_radius = a.integer("background-radius", 6, 1, 500);
-  o.closing_radius = a.integer("closing-radius", 2, 0, 500);
+  // A grain radius in pixels sets the two structuring elements: the opening must remove a grain
+  // (1.3 r + 1), the closing must bridge the interstices between touching grains (0.4 r).
+  const double r_px = a.number("grain-radius", 0, 0, 1000);
+  o.background_radius =
+      a.integer("background-radius", r_px > 0 ? int(std::ceil(1.3 * r_px)) + 1 : 6, 1, 2000);
+  o.closing_radius = a.integer("closing-radius",
+                               r_px > 0 ? std::max(1, int(std::lround(0.4 * r_px))) : 2, 0, 2000);
+  o.tilt_span = a.number("tilt-span", 0, 0, 1e3);
   o.pixel_size = a.number("pixel-size", 0, 0, 1);
   o.inner_radius = a.number("R0", 0.03, 1e-6, 10);
   o.gap = a.number("gap", 0.0021, 0, 10);
   o.fill_height = a.number("H0", 0.042, 1e-6, 10);
   o.circumference = a.number("circumference", 0, 0, 1e3);
-  o.min_void_pixels = std::size_t(a.integer("min-void", 20, 0, 100000000));
+  // A void holds at least one grain's area (π r²): smaller holes are interstices.
+  o.min_void_pixels = std::size_t(
+      a.integer("min-void", r_px > 0 ? int(std::ceil(M_PI * r_px * r_px)) : 20, 0, 100000000));
+  o.voids_at_border = a.flag("voids-at-border");
   if (a.has("crop")) {
     const std::vector<double> c = a.numbers("crop", 4);
     for (double v : c) j.crop.push_back(int(v));
@@ -1155,8 +1166,38 @@ int run_report(const Args& a) {
     items.push_back({"bursts", nullptr, "no series.csv"});
   }
   if (!run.views.empty()) {
-    auto ij =
-        std::make_shared<ImageJob>(prepare_images(sub_args({run.directory}, image_options, {})));
+    // Physical scale of the rendered views from the run's own parameters: a slab view spans the
+    // slab length, an annulus view 2(R0 + t); the grain radius in pixels from the snapshots.
+    const auto prm = read_effective_parameters(run.directory);
+    std::vector<std::string> words{run.directory};
+    for (const auto& [entry, option] : std::vector<std::pair<std::string, std::string>>{
+             {"inner radius", "--R0"}, {"gap", "--gap"}, {"fill height", "--H0"}}) {
+      const std::string v = parameter_value(prm, entry, "");
+      if (!v.empty()) words.insert(words.end(), {option, v});
+    }
+    const GrayImage first = load_gray_png(run.views.front());
+    double span = 0;
+    const std::string geometry = parameter_value(prm, "geometry", "annulus");
+    if (geometry == "slab") {
+      span = std::strtod(parameter_value(prm, "slab length", "0").c_str(), nullptr);
+      if (span > 0) words.insert(words.end(), {"--tilt-span", fmt(span, "%.10g")});
+    } else if (geometry == "annulus") {
+      const double r0 = std::strtod(parameter_value(prm, "inner radius", "0.03").c_str(), nullptr);
+      const double t = std::strtod(parameter_value(prm, "gap", "0.0021").c_str(), nullptr);
+      span = 2 * (r0 + t);
+    }
+    if (span > 0) {
+      const double px = span / first.width;
+      words.insert(words.end(), {"--pixel-size", fmt(px, "%.10g")});
+      if (!snaps.empty() && snaps.front().size() > 0) {
+        double r = 0;
+        for (double v : snaps.front().radius) r += v;
+        r /= double(snaps.front().size());
+        words.insert(words.end(), {"--grain-radius", fmt(r / px, "%.6g")});
+      }
+    }
+    auto ij = std::make_shared<ImageJob>(
+        prepare_images(sub_args(words, image_options, {"voids-at-border"})));
     items.push_back({"images", [ij](const Output& o) { return run_images(*ij, o, ""); }, ""});
   } else {
     items.push_back({"images", nullptr, "no rendered views"});
@@ -1266,8 +1307,9 @@ std::string analyze_usage() {
                                   [--wavelet none|sym7|morlet] [--scales A0,A1] [--n-scales N]
                                   [--merge-gap S] [--xmin S] [--scalogram sym7|morlet|none]
   image      IMAGE.png|RUN_DIR    [--grains bright|dark] [--background-radius PX]
-                                  [--closing-radius PX] [--min-void PX] [--pixel-size M]
-                                  [--R0 M] [--gap M] [--H0 M] [--circumference M]
+                                  [--closing-radius PX] [--grain-radius PX] [--min-void PX]
+                                  [--pixel-size M] [--R0 M] [--gap M] [--H0 M]
+                                  [--circumference M] [--tilt-span M] [--voids-at-border]
                                   [--crop x0,y0,x1,y1] [--views N]
   report     RUN_DIR              every analysis that applies, plots and index.md/index.html
 
@@ -1311,7 +1353,8 @@ int analyze_main(int argc, const char* const* argv) {
     if (sub == "bursts")
       return run_one(Args(sub, words, bursts_options, {}), prepare_bursts, run_bursts, "bursts");
     if (sub == "image")
-      return run_one(Args(sub, words, image_options, {}), prepare_images, run_images, "image");
+      return run_one(Args(sub, words, image_options, {"voids-at-border"}), prepare_images,
+                     run_images, "image");
     if (sub == "report") return run_report(Args(sub, words, {}, {}));
     throw InputError(command_line, "subcommand", sub,
                      "chains, fractal, stress, viscosity, velocities, bursts, image, report");

@@ -148,6 +148,7 @@ Components connected_components(const BinaryImage& in, std::uint8_t value, bool 
     const int lab = int(c.area.size());
     c.area.push_back(0);
     c.touches_top.push_back(false);
+    c.touches_border.push_back(false);
     stack.push_back(start);
     c.label[start] = lab;
     while (!stack.empty()) {
@@ -156,6 +157,7 @@ Components connected_components(const BinaryImage& in, std::uint8_t value, bool 
       ++c.area[lab];
       const int x = int(p % w), y = int(p / w);
       if (y == 0) c.touches_top[lab] = true;
+      if (x == 0 || y == 0 || x == w - 1 || y == h - 1) c.touches_border[lab] = true;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           if ((dx == 0 && dy == 0) || (!eight && dx != 0 && dy != 0)) continue;
@@ -211,9 +213,9 @@ BedImageAnalysis analyze_bed_image(const GrayImage& image, const BedImageOptions
   const Components bg = connected_components(closed, 0, false);
   a.bed = BinaryImage{w, h, std::vector<std::uint8_t>(g.v.size(), 1)};
   a.voids = BinaryImage{w, h, std::vector<std::uint8_t>(g.v.size(), 0)};
-  std::vector<int> kind(bg.area.size(), 0); // 0 bed (too small), 1 air, 2 void
+  std::vector<int> kind(bg.area.size(), 0); // 0 bed (too small), 1 air/outside, 2 void
   for (std::size_t l = 0; l < bg.area.size(); ++l) {
-    if (bg.touches_top[l])
+    if (bg.touches_top[l] || (bg.touches_border[l] && !o.voids_at_border))
       kind[l] = 1;
     else if (bg.area[l] >= std::max<std::size_t>(1, o.min_void_pixels))
       kind[l] = 2;
@@ -266,7 +268,8 @@ BedImageAnalysis analyze_bed_image(const GrayImage& image, const BedImageOptions
     a.height_high = std::max(left, right);
     a.height_low = std::min(left, right);
   }
-  a.tilt_angle = tilt_angle(a.height_high, a.height_low, o.inner_radius, o.gap);
+  a.tilt_angle = o.tilt_span > 0 ? std::atan((a.height_high - a.height_low) / o.tilt_span)
+                                 : tilt_angle(a.height_high, a.height_low, o.inner_radius, o.gap);
   return a;
 }
 

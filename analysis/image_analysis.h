@@ -11,7 +11,9 @@
 //  4. the grain mask closed (dilation then erosion) with a small disc, filling the interstices, so
 //     that the bed is one solid region;
 //  5. connected components of the background: the one(s) touching the top edge are the air above
-//     the free surface, every other one is a void (a bubble) inside the bed.
+//     the free surface, the others touching an edge are outside the measured bed (the floor, a
+//     void cut by the picture's edge) unless `voids_at_border`, and every other one is a void
+//     (a bubble) inside the bed.
 //
 // Reported: the void surface fraction (void pixels / bed pixels), the void area S, void and
 // grain-cluster sizes, the free-surface profile H(x) (topmost bed pixel of each column), the tilt
@@ -55,9 +57,10 @@ BinaryImage closing(const BinaryImage& in, int r);
 double otsu_threshold(const GrayImage& in);
 
 struct Components {
-  std::vector<int> label;        // −1 outside the chosen value
-  std::vector<std::size_t> area; // pixels, per label
-  std::vector<bool> touches_top; // per label
+  std::vector<int> label;           // −1 outside the chosen value
+  std::vector<std::size_t> area;    // pixels, per label
+  std::vector<bool> touches_top;    // per label
+  std::vector<bool> touches_border; // per label: any of the four edges
 };
 // Components of the pixels equal to `value` (4- or 8-connected).
 Components connected_components(const BinaryImage& in, std::uint8_t value, bool eight_connected);
@@ -72,7 +75,11 @@ struct BedImageOptions {
   double fill_height = 0.042;      // H₀, m
   double circumference = 0;        // C, m; ≤ 0: the imaged width (S* of the visible part)
   std::size_t min_void_pixels = 0; // smaller background components count as bed
+  bool voids_at_border = false;    // count background touching the sides/bottom as voids
   int surface_window = 0; // px, running-median window of H(x); ≤ 0: width/50 (odd, ≥ 3)
+  // Horizontal distance between the two edges where H_h and H_l are read, m; ≤ 0: 2(R₀ + t), the
+  // front view of the annulus (the paper's formula). An unrolled slab view spans its own length.
+  double tilt_span = 0;
 };
 
 struct BedImageAnalysis {

@@ -111,6 +111,34 @@ SeriesTable read_series_csv(const std::string& path) {
   return t;
 }
 
+std::vector<std::pair<std::string, std::string>> read_effective_parameters(const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::ifstream in(dir + "/parameters.prm");
+  std::string line;
+  auto trim = [](const std::string& s) {
+    const std::size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  while (std::getline(in, line)) {
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.rfind("set ", 0) != 0) continue;
+    const std::size_t eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    out.emplace_back(trim(line.substr(4, eq - 4)), trim(line.substr(eq + 1)));
+  }
+  return out;
+}
+
+std::string parameter_value(const std::vector<std::pair<std::string, std::string>>& p,
+                            const std::string& name, const std::string& fallback) {
+  std::string v = fallback;
+  for (const auto& [k, val] : p)
+    if (k == name) v = val;
+  return v;
+}
+
 double uniform_time_step(const std::vector<double>& time, const std::string& path) {
   if (time.size() < 2)
     throw InputError(path, "time", std::to_string(time.size()) + " rows",

@@ -33,6 +33,13 @@ struct SeriesTable {
 // or a cell that is not a number.
 SeriesTable read_series_csv(const std::string& path);
 
+// Entries of the effective parameter file RUN_DIR/parameters.prm ("set NAME = VALUE" lines, the
+// deal.II format), by entry name; empty when the file is absent.
+std::vector<std::pair<std::string, std::string>> read_effective_parameters(const std::string& dir);
+// The value of an entry (the last one of that name), or `fallback`.
+std::string parameter_value(const std::vector<std::pair<std::string, std::string>>& p,
+                            const std::string& name, const std::string& fallback);
+
 // The uniform sample spacing of a time column; throws InputError (naming `path`) unless the time
 // increases with steps equal within 1 %.
 double uniform_time_step(const std::vector<double>& time, const std::string& path);
