@@ -418,6 +418,11 @@ int CellRun::execute() {
     sys.time = 0;
     sys.step_count = 0;
     for (auto& wl : sys.walls) wl.update(0);
+    // With moving walls the settled bed must move with the cell at t = 0, as it does at rest in
+    // the cell frame: v += z'(0) e_z.
+    if (p_.vibration_method == VibrationMethod::moving_walls)
+      for (std::size_t i = 0; i < sys.particles.n_local(); ++i)
+        sys.particles.v[i].z += scene_.cell_motion.derivative(0.0);
     sys.setup(/*keep_forces=*/true); // effects now include the vibration
     settled_bed_height_ = bed_top();
   }

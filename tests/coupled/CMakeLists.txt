@@ -1,0 +1,1 @@
+airgrain_add_test(coupled_vibration_test validation SOURCES vibration_test.cc LIBS airgrain_cell)
