@@ -5,11 +5,12 @@
 // differences are in docs/liggghts_crosscheck.md.
 //
 // The cases go from exact to statistical:
-//  1. one grain, oblique and spinning, bouncing on the floor under gravity (sliding, then sticking);
+//  1. one grain, oblique and spinning, bouncing on the floor under gravity (slides, then sticks);
 //  2. two unequal grains colliding obliquely with spins, no gravity (pair law, both lever arms);
-//  3. a settling polydisperse bed of 300 grains, periodic in x and y, on the floor.
-// In 1 and 2 nothing is chaotic: both codes evaluate the same formulas in nearly the same order,
-// so they agree to a few units of round-off; in 3 round-off differences (another summation order of
+//  3. three grains thrown at the walls of the annular cell: outer and inner cylinder, a lid;
+//  4. a settling polydisperse bed of 300 grains, periodic in x and y, on the floor.
+// In 1-3 nothing is chaotic: both codes evaluate the same formulas in nearly the same order, so
+// they agree to a few units of round-off; in 4 round-off differences (another summation order of
 // the contact forces) grow through the contact network but stay far below any physical scale over
 // 500 steps. Every case compares each dumped step, so a failure names the first step that diverged.
 #include <gtest/gtest.h>
@@ -36,7 +37,8 @@ namespace {
 constexpr double kRadius = 165e-6; // 330 µm glass beads (DESIGN.md §3.1)
 
 // Reduced-stiffness glass (E = 5e7 Pa, so that a contact lasts ~25 steps of 1 µs), e = 0.9,
-// mu = 0.5; the force limit, tangential damping and Tsuji's beta(e) as LIGGGHTS has them.
+// mu = 0.5; the force limit, tangential damping, Tsuji's beta(e) and the cap on the spring alone
+// as LIGGGHTS has them.
 DemSettings crosscheck_settings() {
   DemSettings s;
   s.dt = 1e-6;
@@ -50,6 +52,7 @@ DemSettings crosscheck_settings() {
   s.limit_normal_force = true;
   s.tangential_damping = true;
   s.restitution_mapping = RestitutionMapping::liggghts;
+  s.tangential_cap = TangentialCap::liggghts;
   return s;
 }
 
@@ -98,7 +101,7 @@ double rms(const std::vector<Vec3>& a, std::size_t n) {
 // scales of the motion itself: positions to the largest displacement of any grain over the run,
 // velocities and spins to the largest rms over the dumped frames.
 struct CrossRun {
-  Difference worst;         // absolute maxima over all frames
+  Difference worst; // absolute maxima over all frames
   double rel_x = 0, rel_v = 0, rel_w = 0;
   double displacement = 0, v_rms = 0, w_rms = 0;
   std::int64_t first_step_v_above = -1; // first dumped step where |dv| > 1e-12 v_rms (diagnosis)
@@ -112,12 +115,14 @@ CrossRun cross_run(DemSystem& sys, std::int64_t steps, std::int64_t dump_every) 
   const LiggghtsResult lr = airgrain::testing::run_liggghts(sys, steps, opt);
   CrossRun c;
   c.liggghts_seconds = lr.loop_seconds;
-  const std::vector<Vec3> x0(sys.particles.x.begin(), sys.particles.x.begin() + sys.particles.n_local());
+  const std::vector<Vec3> x0(sys.particles.x.begin(),
+                             sys.particles.x.begin() + sys.particles.n_local());
   std::vector<Vec3> x_unwrapped = x0; // airgrain wraps periodic positions too: follow the motion
   sys.setup();
   for (const DumpFrame& f : lr.frames) {
     const std::int64_t target = f.timestep;
-    std::vector<Vec3> before(sys.particles.x.begin(), sys.particles.x.begin() + sys.particles.n_local());
+    std::vector<Vec3> before(sys.particles.x.begin(),
+                             sys.particles.x.begin() + sys.particles.n_local());
     while (sys.step_count < target) {
       before.assign(sys.particles.x.begin(), sys.particles.x.begin() + sys.particles.n_local());
       sys.step();
@@ -233,9 +238,43 @@ TEST(LiggghtsCrossCheck, TwoGrainsCollidingObliquelyWithFriction) {
                   "LIGGGHTS 3.8, same scene");
 }
 
+// The walls of the annular cell: three grains thrown at the outer cylinder (grains inside), the
+// inner cylinder (grains outside) and a lid facing down, under gravity (LIGGGHTS primitive
+// zcylinder and zplane walls).
+TEST(LiggghtsCrossCheck, GrainsAgainstCylinderWallsAndALid) {
+  SKIP_WITHOUT_LIGGGHTS();
+  DemSystem sys(crosscheck_settings());
+  sys.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}));
+  sys.walls.push_back(Wall::cylinder("outer", 2e-3, true));
+  sys.walls.push_back(Wall::cylinder("inner", 1e-3, false));
+  sys.walls.push_back(Wall::plane("lid", {0, 0, 3e-3}, {0, 0, -1}));
+  const double gap = 5e-6;
+  sys.particles.add(1, {2e-3 - kRadius - gap, 0, 1e-3}, kRadius, 2500, {0.5, 0.2, 0.1},
+                    {100, -300, 50});
+  sys.particles.add(2, {0, -1e-3 - kRadius - gap, 1e-3}, kRadius, 2500, {0.1, 0.5, 0.1},
+                    {-200, 100, 300});
+  sys.particles.add(3, {0, 1.5e-3, 3e-3 - kRadius - gap}, kRadius, 2500, {0.1, 0.1, 0.5},
+                    {50, 200, -100});
+  const CrossRun c = cross_run(sys, 200, 1);
+  std::printf("cylinder walls and lid: %s\n", describe(c).c_str());
+  if (c.rel_v > 1e-10) print_history(c);
+  // As for the floor; the cylinder's normal (x/rho, y/rho) is rounded differently in the two
+  // codes, which shows as ~1e-14 instead of ~1e-16.
+  const double tol = 1e-10;
+  EXPECT_LT(c.rel_x, tol) << describe(c);
+  EXPECT_LT(c.rel_v, tol) << describe(c);
+  EXPECT_LT(c.rel_w, tol) << describe(c);
+  report_measured("LIGGGHTS cross-check, cylinder walls: max|dv|/v_rms", c.rel_v, 0, tol,
+                  "LIGGGHTS 3.8, same scene");
+  report_measured("LIGGGHTS cross-check, cylinder walls: max|dw|/w_rms", c.rel_w, 0, tol,
+                  "LIGGGHTS 3.8, same scene");
+}
+
 // 300 polydisperse beads (330 ± 55 µm, uniform) poured into a 2.64 mm square column, periodic in x
-// and y, on the floor: airgrain lets them fall and pile up for 3 ms, exports the still-settling
-// packing (read_data), and both codes run it 500 more steps from fresh contact histories.
+// and y, on the floor, thrown in with random velocities (±0.2 m/s, 0.2 m/s downwards): airgrain
+// lets them collide, fall and pile up for 30 ms, exports the still-settling packing (read_data;
+// ~200 contacts, a third of the grains on the floor), and both codes run it 500 more steps from
+// fresh contact histories.
 TEST(LiggghtsCrossCheck, SettlingPolydisperseBedPeriodicInXY) {
   SKIP_WITHOUT_LIGGGHTS();
   const DemSettings s = crosscheck_settings();
@@ -257,12 +296,7 @@ TEST(LiggghtsCrossCheck, SettlingPolydisperseBedPeriodicInXY) {
   std::uniform_real_distribution<double> u(-0.2, 0.2);
   for (Vec3& v : pour.particles.v) v = {u(rng), u(rng), u(rng) - 0.2};
   pour.setup();
-  for (int k = 0; k < 20; ++k) {
-    pour.run(1000);
-    std::size_t nf = 0;
-    for (std::size_t i = 0; i < pour.particles.n_local(); ++i) nf += pour.particles.x[i].z < pour.particles.radius[i];
-    std::printf("t %g contacts %zu floor %zu ke %g\n", pour.time, pour.diagnostics.n_contacts, nf, pour.kinetic_energy());
-  }
+  pour.run(30000);
 
   // The exported state: positions, velocities, spins, radii; no contact history (read_data has
   // none), so airgrain restarts from a fresh system too.
@@ -281,13 +315,15 @@ TEST(LiggghtsCrossCheck, SettlingPolydisperseBedPeriodicInXY) {
               sys.particles.n_local(), pour.diagnostics.n_contacts, in_contact_with_floor, c.v_rms,
               describe(c).c_str());
   print_history(c, 4);
+  std::printf("  LIGGGHTS loop time %.3g s\n", c.liggghts_seconds);
   ASSERT_GT(pour.diagnostics.n_contacts, 100u) << "the exported bed should be in contact";
   // Round-off differences (another order of summing the contact forces on a grain, ~1e-16
-  // relative) are amplified by the contact network: each collision maps a small offset in the
-  // contact point into one in the outgoing velocities, a growth of O(1) per collision time
-  // (~25 steps); measured: growth from 1e-16 to about 1e-11 relative over the 500 steps. 1e-8
-  // sits between that and the 1e-6..1e-2 that a real difference in the model gives (a lever
-  // arm of r instead of r - delta/2: 3e-3; a history spring updated once more at set-up: ~1e-5).
+  // relative) are amplified by the contact network, the chaos of many-body collisions; measured:
+  // 3e-12 of v_rms after 100 steps, 2e-11 after 500 (about a factor 10 per 250 steps). 1e-8
+  // leaves 2.5 decades for another seed of round-off while a real difference in the model gives
+  // 1e-3 and more (a tangential lever arm of r instead of r - delta/2 and a history spring updated
+  // once more at set-up: 4e-2, docs/liggghts_crosscheck.md). The bound holds for this length of
+  // run: twice as many steps would need a hundred times more.
   const double tol = 1e-8;
   EXPECT_LT(c.rel_x, tol) << describe(c);
   EXPECT_LT(c.rel_v, tol) << describe(c);
@@ -311,6 +347,9 @@ TEST(LiggghtsCrossCheck, RunnerRefusesSettingsLiggghtsCannotExpress) {
   sys.settings.friction_model = FrictionModel::velocity_weakening;
   EXPECT_THROW(airgrain::testing::liggghts_script(sys, 10, "d", "o"), std::invalid_argument);
   sys.settings.friction_model = FrictionModel::coulomb;
+  sys.settings.tangential_cap = TangentialCap::total;
+  EXPECT_THROW(airgrain::testing::liggghts_script(sys, 10, "d", "o"), std::invalid_argument);
+  sys.settings.tangential_cap = TangentialCap::liggghts;
   sys.walls.push_back(Wall::plane("tilted", {0, 0, 0}, {0, 0.1, 1}));
   EXPECT_THROW(airgrain::testing::liggghts_script(sys, 10, "d", "o"), std::invalid_argument);
   sys.walls.back() = Wall::plane("floor", {0, 0, 0}, {0, 0, 1});

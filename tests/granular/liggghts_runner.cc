@@ -41,15 +41,16 @@ double grain_density(const Particles& p, double material_density) {
   bool material = true;
   for (std::size_t i = 0; i < p.n_local() && material; ++i) {
     const double r = p.radius[i];
-    material = std::abs(material_density * 4.0 / 3.0 * M_PI * r * r * r - p.mass[i]) <=
-               1e-14 * p.mass[i];
+    material =
+        std::abs(material_density * 4.0 / 3.0 * M_PI * r * r * r - p.mass[i]) <= 1e-14 * p.mass[i];
   }
   if (material) return material_density;
   double rho = 0;
   for (std::size_t i = 0; i < p.n_local(); ++i) {
     const double r = p.radius[i];
     const double d = p.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
-    if (i == 0) rho = d;
+    if (i == 0)
+      rho = d;
     else if (std::abs(d - rho) > 1e-12 * rho)
       refuse("grains of different densities (" + num(rho) + ", " + num(d) +
              " kg/m^3): one atom type per density is not implemented");
@@ -115,10 +116,15 @@ std::string liggghts_script(const DemSystem& sys, std::int64_t steps, const std:
   // that (see docs/liggghts_crosscheck.md for the line-by-line mapping).
   if (s.normal_model != NormalModel::hertz) refuse("normal model is not Hertz");
   if (s.friction_model != FrictionModel::coulomb)
-    refuse("friction law is not constant (Coulomb): LIGGGHTS's tangential history caps at mu |F_n|");
+    refuse(
+        "friction law is not constant (Coulomb): LIGGGHTS's tangential history caps at mu |F_n|");
   if (s.restitution_mapping != RestitutionMapping::liggghts && s.grain_material.restitution < 1.0)
     refuse("restitution_mapping is 'exact': LIGGGHTS uses beta = ln e / sqrt(ln^2 e + pi^2) "
            "(set RestitutionMapping::liggghts)");
+  if (s.tangential_cap != TangentialCap::liggghts)
+    refuse(
+        "tangential_cap is 'total' (spring + dashpot capped): LIGGGHTS 3.8 caps the spring alone "
+        "(set TangentialCap::liggghts)");
   if (s.rolling_resistance) refuse("rolling resistance is on");
   if (!s.grain_contacts) refuse("grain contacts are off");
   if (s.frame_motion.kind() != TimeFunction::Kind::none)
@@ -137,9 +143,10 @@ std::string liggghts_script(const DemSystem& sys, std::int64_t steps, const std:
   const std::string on_off_limit = s.limit_normal_force ? "on" : "off";
   const std::string on_off_damp = s.tangential_damping ? "on" : "off";
   double skin = opt.skin;
-  if (!(skin > 0)) skin = sys.neighbors.skin > 0 ? sys.neighbors.skin
-                          : s.skin > 0            ? s.skin
-                                                  : 0.3 * 2 * sys.min_radius();
+  if (!(skin > 0))
+    skin = sys.neighbors.skin > 0 ? sys.neighbors.skin
+           : s.skin > 0           ? s.skin
+                                  : 0.3 * 2 * sys.min_radius();
   const std::int64_t every = opt.dump_every > 0 ? opt.dump_every : std::max<std::int64_t>(steps, 1);
   const bool hard = std::max(g.youngs_modulus, w.youngs_modulus) > 1e9;
 
@@ -230,8 +237,8 @@ LiggghtsResult run_liggghts(const DemSystem& sys, std::int64_t steps, const Ligg
 
   const char* tmpenv = std::getenv("TMPDIR");
   std::string parent = !opt.temp_parent.empty() ? opt.temp_parent
-                       : tmpenv && *tmpenv       ? std::string(tmpenv)
-                                                 : std::string("/tmp");
+                       : tmpenv && *tmpenv      ? std::string(tmpenv)
+                                                : std::string("/tmp");
   std::string templ = parent + "/airgrain-liggghts-XXXXXX";
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');
@@ -249,7 +256,19 @@ LiggghtsResult run_liggghts(const DemSystem& sys, std::int64_t steps, const Ligg
     }
   } cleanup{dir, opt.keep_directory};
 
-  write_lammps_data((dir / "packing.data").string(), p, lo, hi, grain_density(p, sys.settings.grain_material.density));
+  const fs::path data = dir / "packing.data";
+  write_lammps_data(data.string(), p, lo, hi,
+                    grain_density(p, sys.settings.grain_material.density));
+  if (script.find("peratomtypepair 2") != std::string::npos) {
+    // The walls are atom type 2 (their own material): the box must declare two types.
+    std::string text = read_text(data);
+    const std::string one = "\n1 atom types\n";
+    const std::size_t at = text.find(one);
+    if (at == std::string::npos)
+      throw std::runtime_error("unexpected data file layout in " + r.dir);
+    text.replace(at, one.size(), "\n2 atom types\n");
+    std::ofstream(data) << text;
+  }
   {
     std::ofstream f(dir / "in.liggghts");
     f << script;
@@ -259,7 +278,8 @@ LiggghtsResult run_liggghts(const DemSystem& sys, std::int64_t steps, const Ligg
                           "' -in in.liggghts -log log.liggghts -echo none -screen none "
                           "> screen.txt 2>&1";
   const int status = std::system(cmd.c_str());
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.exit_code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   r.log = read_text(dir / "log.liggghts");
   if (r.exit_code != 0 || r.log.find("ERROR") != std::string::npos) {
     const std::string screen = read_text(dir / "screen.txt");
