@@ -64,7 +64,15 @@ std::vector<T> read_array(hid_t file, const std::string& path, const std::string
   if (set < 0) throw std::runtime_error("HDF5: no dataset " + name + " in '" + path + "'");
   const hid_t space = H5Dget_space(set);
   hsize_t dims[2] = {0, 1};
-  H5Sget_simple_extent_dims(space, dims, nullptr);
+  // A list is rank 1, N x cols is rank 2: any other shape would overrun `out` (or misread it).
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank == (cols > 1 ? 2 : 1)) H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (rank != (cols > 1 ? 2 : 1) || (cols > 1 && dims[1] != cols)) {
+    H5Sclose(space);
+    H5Dclose(set);
+    throw std::runtime_error("HDF5: dataset " + name + " in '" + path + "' has not the shape N" +
+                             (cols > 1 ? " x " + std::to_string(cols) : std::string()));
+  }
   std::vector<T> out(dims[0] * cols);
   herr_t st = 0;
   if (!out.empty()) st = H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());

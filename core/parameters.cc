@@ -4,6 +4,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -21,6 +22,23 @@ std::string exception_text(const dealii::ExceptionBase& e) {
     if (c == '\n') c = ' ';
   return s;
 }
+
+// deal.II names the line of a bad .prm entry but, for an undeclared one, not its value: quote the
+// line itself so the message names the entry and the value.
+std::string with_offending_line(const std::string& file, const std::string& message) {
+  const auto at = message.find("Line <");
+  if (at == std::string::npos) return message;
+  const long n = std::strtol(message.c_str() + at + 6, nullptr, 10);
+  std::ifstream in(file);
+  std::string line;
+  for (long k = 1; k <= n && std::getline(in, line); ++k)
+    if (k == n) {
+      const auto b = line.find_first_not_of(" \t"), e = line.find_last_not_of(" \t\r");
+      if (b != std::string::npos) return message + " [line " + std::to_string(n) + ": '" +
+                                         line.substr(b, e - b + 1) + "']";
+    }
+  return message;
+}
 } // namespace
 
 void parse_parameters(dealii::ParameterHandler& prm, const std::string& file,
@@ -34,7 +52,7 @@ void parse_parameters(dealii::ParameterHandler& prm, const std::string& file,
     try {
       prm.parse_input(file, "", /*skip_undefined=*/false, /*assert_mandatory_entries_are_found=*/false);
     } catch (const dealii::ExceptionBase& e) {
-      throw InputError::from_message(file, exception_text(e));
+      throw InputError::from_message(file, with_offending_line(file, exception_text(e)));
     } catch (const std::exception& e) {
       throw InputError::from_message(file, e.what());
     }
@@ -64,7 +82,11 @@ void parse_parameters(dealii::ParameterHandler& prm, const std::string& file,
 }
 
 void print_parameter_documentation(const dealii::ParameterHandler& prm, std::ostream& out) {
-  prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::Text);
+  // PRM gives each entry's meaning and default; deal.II (9.4) prints the allowed values only in
+  // the Description style, so both follow each other.
+  prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::PRM);
+  out << "\n";
+  prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::Description);
 }
 
 std::string parameters_as_prm(const dealii::ParameterHandler& prm) {

@@ -1,5 +1,6 @@
 #include "core/progress.h"
 
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
@@ -12,7 +13,7 @@ ProgressDisplay::ProgressDisplay(bool enabled, std::int64_t total_steps, std::in
 
 std::string format_duration(double s) {
   char buf[64];
-  if (s < 0 || s != s) return "--";
+  if (s < 0 || !std::isfinite(s)) return "--"; // int(inf) below would be undefined
   if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
   else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", int(s / 60), int(s) % 60);
   else std::snprintf(buf, sizeof buf, "%dh%02dm", int(s / 3600), (int(s) % 3600) / 60);

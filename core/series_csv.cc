@@ -11,6 +11,11 @@ SeriesCsv::SeriesCsv(const std::string& path, const std::vector<std::string>& co
     : n_columns_(columns.size()) {
   std::string kept;
   if (append) {
+    // Rows print their time with %.10g (see row()); compare with the checkpoint time rounded the
+    // same way, or the row written at the checkpoint itself may print larger and be dropped.
+    char keep_text[32];
+    std::snprintf(keep_text, sizeof keep_text, "%.10g", keep_until_time);
+    const double keep = std::stod(keep_text);
     std::ifstream in(path);
     std::string line;
     bool header = true;
@@ -20,7 +25,7 @@ SeriesCsv::SeriesCsv(const std::string& path, const std::vector<std::string>& co
         continue;
       }
       if (line.empty()) continue;
-      if (std::stod(line.substr(0, line.find(','))) <= keep_until_time * (1 + 1e-12))
+      if (std::stod(line.substr(0, line.find(','))) <= keep)
         kept += line + "\n";
     }
   }
