@@ -108,7 +108,7 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
   static void pairs(DemSystem& sys, const Normal& normal, const Friction& friction) {
     Particles& p = sys.particles;
     NeighborList& nl = sys.neighbors;
-    const double dt = sys.settings.dt;
+    const double dt = sys.history_step();
     const bool td = sys.settings.tangential_damping;
     const double mur = sys.settings.rolling_friction;
     const double theta0 = sys.settings.new_contact_theta;
@@ -139,7 +139,10 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
         const double r_eff = ri * rj / rsum;
         const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
         const Vec3 vr = p.v[i] - p.v[j];
-        const Vec3 wr = ri * p.omega[i] + rj * p.omega[j];
+        // Lever arms to the contact point c = r - delta/2 (as LIGGGHTS 3.x), in the sliding
+        // velocity and the torques.
+        const double cri = ri - 0.5 * delta, crj = rj - 0.5 * delta;
+        const Vec3 wr = cri * p.omega[i] + crj * p.omega[j];
         Vec3 mr;
         const Vec3 fij = contact(normal, friction, s, nrm, delta, r_eff, m_eff, vr, wr,
                                  p.omega[i] - p.omega[j], dt, td, mur, mr);
@@ -147,9 +150,9 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
         f[j] -= fij;
         if constexpr (Friction::tangential) {
           const Vec3 ft = fij - s.fn * nrm;
-          const Vec3 t = cross(nrm, ft); // torque on i: -r_i n x F_t, on j: -r_j n x F_t
-          tq[i] -= ri * t;
-          tq[j] -= rj * t;
+          const Vec3 t = cross(nrm, ft); // torque on i: -c_i n x F_t, on j: -c_j n x F_t
+          tq[i] -= cri * t;
+          tq[j] -= crj * t;
         }
         if constexpr (Rolling) {
           tq[i] += mr;
@@ -171,7 +174,7 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
   static void walls(DemSystem& sys, const Normal& normal, const Friction& friction,
                     std::vector<Vec3>& wall_force) {
     Particles& p = sys.particles;
-    const double dt = sys.settings.dt;
+    const double dt = sys.history_step();
     const bool td = sys.settings.tangential_damping;
     const double mur = sys.settings.rolling_friction;
     const double theta0 = sys.settings.new_contact_theta;
@@ -191,14 +194,15 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
         }
         const double ri = p.radius[i];
         Vec3 mr;
+        const double ci = ri - 0.5 * delta; // lever arm, as LIGGGHTS fix wall/gran
         const Vec3 fi = contact(normal, friction, st[i], nrm, delta, ri, p.mass[i],
-                                p.v[i] - wall.velocity, ri * p.omega[i], p.omega[i], dt, td, mur,
+                                p.v[i] - wall.velocity, ci * p.omega[i], p.omega[i], dt, td, mur,
                                 mr);
         p.f[i] += fi;
         total -= fi;
         if constexpr (Friction::tangential) {
           const Vec3 ft = fi - st[i].fn * nrm;
-          p.torque[i] -= ri * cross(nrm, ft);
+          p.torque[i] -= ci * cross(nrm, ft);
         }
         if constexpr (Rolling) p.torque[i] += mr;
         ++contacts;
@@ -390,7 +394,13 @@ void DemSystem::setup(bool keep_forces) {
   if (periodic.any()) periodic.wrap(particles, wraps_);
   if (periodic.any()) periodic.make_ghosts(particles, cutoff());
   build_list(std::move(recs));
-  if (!keep_forces) compute_forces();
+  if (!keep_forces) {
+    // The set-up forces do not advance contact histories (as LIGGGHTS): a contact present at the
+    // start counts its first step once.
+    history_step_ = 0;
+    compute_forces();
+    history_step_ = -1;
+  }
 }
 
 void DemSystem::rebuild() {

@@ -113,6 +113,8 @@ public:
   }
 
   std::string describe_models() const;
+  // Time by which contact histories advance in the current force evaluation (dt; 0 at set-up).
+  double history_step() const { return history_step_ < 0 ? settings.dt : history_step_; }
   // The damping constant in use (set by setup()).
   double beta() const { return beta_; }
 
@@ -132,6 +134,7 @@ private:
   bool restart_records_set_ = false;
   double skin_ = 0;
   double beta_ = 0;
+  double history_step_ = -1; // < 0: settings.dt
   TimerTable* timers_ = nullptr;
   int t_neighbor_ = -1, t_pairs_ = -1, t_walls_ = -1, t_integrate_ = -1, t_gravity_ = -1,
       t_periodic_ = -1;

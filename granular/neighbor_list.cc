@@ -69,15 +69,18 @@ void NeighborList::build(const Particles& p, const PeriodicBoundaries& pbc, doub
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (std::size_t i = 0; i < nt; ++i) {
     rmax = std::max(rmax, p.radius[i]);
+    if (!isfinite(p.x[i])) continue; // binned in cell 0; the watchdog reports it
     for (int d = 0; d < 3; ++d) {
       lo[d] = std::min(lo[d], p.x[i][d]);
       hi[d] = std::max(hi[d], p.x[i][d]);
     }
   }
+  for (int d = 0; d < 3; ++d)
+    if (!(lo[d] <= hi[d])) lo[d] = hi[d] = 0;
   const double cell = std::max(2 * rmax + skin, 1e-12);
   int nc[3];
   for (int d = 0; d < 3; ++d)
-    nc[d] = std::max(1, std::min(1 << 20, int(std::floor((hi[d] - lo[d]) / cell)) + 1));
+    nc[d] = int(std::clamp(std::floor((hi[d] - lo[d]) / cell) + 1.0, 1.0, double(1 << 20)));
   // Guard against huge sparse domains: cap the cell count near the grain count.
   while (double(nc[0]) * nc[1] * nc[2] > 8.0 * double(nt) + 1000.0) {
     int dmax = 0;
@@ -93,8 +96,10 @@ void NeighborList::build(const Particles& p, const PeriodicBoundaries& pbc, doub
   std::vector<std::uint32_t> head(ncell + 1, 0), order(nt), cell_of(nt);
   for (std::size_t i = 0; i < nt; ++i) {
     int c[3];
-    for (int d = 0; d < 3; ++d)
-      c[d] = std::min(nc[d] - 1, std::max(0, int((p.x[i][d] - lo[d]) * inv[d])));
+    for (int d = 0; d < 3; ++d) {
+      const double q = (p.x[i][d] - lo[d]) * inv[d];
+      c[d] = q >= 0 && q < nc[d] ? int(q) : (q >= nc[d] ? nc[d] - 1 : 0); // NaN -> 0
+    }
     cell_of[i] = std::uint32_t((std::size_t(c[2]) * nc[1] + c[1]) * nc[0] + c[0]);
     ++head[cell_of[i] + 1];
   }

@@ -35,8 +35,10 @@ void PeriodicBoundaries::wrap(Particles& p, std::vector<std::int8_t>& wraps) con
     for (int d = 0; d < 3; ++d) {
       if (!periodic[d]) continue;
       const double L = hi[d] - lo[d];
-      while (p.x[i][d] < lo[d]) p.x[i][d] += L;
-      while (p.x[i][d] >= hi[d]) p.x[i][d] -= L;
+      double& x = p.x[i][d];
+      if (!std::isfinite(x)) continue; // left for the watchdog to report
+      if (x < lo[d] || x >= hi[d]) x -= L * std::floor((x - lo[d]) / L);
+      if (x >= hi[d]) x -= L; // round-off at the upper edge
     }
     if (rotational) {
       const double phi = std::atan2(p.x[i].y, p.x[i].x);

@@ -15,6 +15,7 @@ using namespace airgrain;
 namespace {
 struct Impact {
   double dvt, domega, beta_t, vn_out;
+  double max_overlap_ratio; // max delta / 2r during the impact
 };
 Impact impact(NormalModel model, double vt, double vn, double mu, double e, bool tdamp) {
   DemSettings s;
@@ -38,8 +39,10 @@ Impact impact(NormalModel model, double vt, double vn, double mu, double e, bool
   sys.settings.dt = lim.contact_time / 1000;
   sys.setup();
   bool touched = false;
+  double max_ratio = 0;
   for (int k = 0; k < 1000000; ++k) {
     sys.step();
+    max_ratio = std::max(max_ratio, sys.diagnostics.max_overlap_ratio);
     const bool t = sys.particles.x[0].z < r;
     if (t) touched = true;
     if (touched && !t) break;
@@ -47,7 +50,7 @@ Impact impact(NormalModel model, double vt, double vn, double mu, double e, bool
   const Vec3 v = sys.particles.v[0], w = sys.particles.omega[0];
   // contact-point tangential velocity w_t = v_x - r w_y (sphere above the floor, normal +z)
   const double wt_in = vt, wt_out = v.x - r * w.y;
-  return {vt - v.x, w.y, -wt_out / wt_in, v.z};
+  return {vt - v.x, w.y, -wt_out / wt_in, v.z, max_ratio};
 }
 } // namespace
 
@@ -62,7 +65,11 @@ TEST(ObliqueImpact, GrossSlidingFollowsImpulseTheory) {
     // exact up to the few steps at contact onset where the spring has not yet reached the cap
     // (the first k_t xi < mu F_n steps, ~ 1e-3 of the impulse): 0.2 %
     EXPECT_NEAR(im.dvt, dvt, 2e-3 * dvt) << "vt = " << vt;
-    EXPECT_NEAR(im.domega * r, 2.5 * dvt, 2e-3 * 2.5 * dvt) << "vt = " << vt;
+    // The torque acts at the contact point, c = r - delta/2 from the centre (as LIGGGHTS), so
+    // the spin gain falls short of the rigid (5/2) dv_t / r by up to delta_max / 2r:
+    const double spin = im.domega * r / (2.5 * dvt);
+    EXPECT_LE(spin, 1 + 2e-3) << "vt = " << vt;
+    EXPECT_GE(spin, 1 - im.max_overlap_ratio - 2e-3) << "vt = " << vt;
     airgrain::testing::report_measured("oblique impact, sliding (vt=" + std::to_string(vt) +
                                            "): dv_t / mu(1+e)v_n",
                                        im.dvt / dvt, 1, 2e-3, "rigid impulse theory");
@@ -88,9 +95,12 @@ TEST(ObliqueImpact, TangentialRestitutionAcrossRegimes) {
     const double psi = vt / (mu * (vn + im.vn_out));
     if (psi > 3.5) {
       const double expect = -1 + 3.5 / psi;
-      EXPECT_NEAR(im.beta_t, expect, 2e-3) << "vt = " << vt; // as the impulse test above
+      // as the impulse test above, plus the lever-arm shortfall of the spin (r w' short by up to
+      // delta_max/2r of (5/2) mu (v_n + v_n'))
+      const double tol = 2e-3 + 2.5 * mu * (vn + im.vn_out) / vt * im.max_overlap_ratio;
+      EXPECT_NEAR(im.beta_t, expect, tol) << "vt = " << vt;
       airgrain::testing::report_measured("oblique impact beta_t at psi=" + std::to_string(psi),
-                                         im.beta_t, expect, 2e-3, "Walton 1993 sliding branch");
+                                         im.beta_t, expect, tol, "Walton 1993 sliding branch");
     } else {
       EXPECT_GE(im.beta_t, -1.0 - 1e-9) << "vt = " << vt;
       EXPECT_LE(im.beta_t, 1.0 + 1e-9) << "vt = " << vt;
