@@ -126,7 +126,8 @@ FillResult fill_region(DemSystem& sys, const FillRegion& region, const GrainSize
   double ztop = region.lo.z;
   for (std::size_t i = 0; i < n_target; ++i) {
     const Vec3 jit{jitter * uni(rng), jitter * uni(rng), jitter * uni(rng)};
-    const Vec3 pos = sites[i] + jit;
+    Vec3 pos = sites[i] + jit;
+    if (!tall.contains(pos, radii[i])) pos = sites[i]; // no jitter into a wall
     sys.particles.add(first_id + std::int64_t(i), pos, radii[i],
                       sys.settings.grain_material.density);
     ztop = std::max(ztop, pos.z + radii[i]);
