@@ -102,6 +102,10 @@ Snapshot read_snapshot(const std::string& path, bool need_contacts) {
       require_rows(path, "/contacts/ft", ft.size(), m);
       require_rows(path, "/contacts/sliding", sl.size(), m);
       require_rows(path, "/contacts/age", age.size(), m);
+      // the tangential force vector (newer snapshots); older ones carry only its magnitude
+      const bool has_tf = f.has("/contacts/tangential_force");
+      const auto tf = has_tf ? f.read_vec3("/contacts/tangential_force") : std::vector<Vec3>();
+      if (has_tf) require_rows(path, "/contacts/tangential_force", tf.size(), m);
       s.contacts.time = s.time;
       s.contacts.contacts.resize(m);
       for (std::size_t k = 0; k < m; ++k) {
@@ -111,7 +115,8 @@ Snapshot read_snapshot(const std::string& path, bool need_contacts) {
           throw InputError(path, "/contacts/id_j", std::to_string(b[k]),
                            "ids listed in /id, or -1 - w for wall w");
         s.contacts.contacts[k] =
-            Contact{a[k], b[k], nrm[k], br[k], ov[k], fn[k], ft[k], sl[k] != 0, age[k]};
+            Contact{a[k], b[k],  nrm[k], br[k], ov[k], fn[k], ft[k],
+                    has_tf ? tf[k] : Vec3{}, sl[k] != 0, age[k]};
       }
     }
   } catch (const InputError&) {

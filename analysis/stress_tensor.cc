@@ -62,7 +62,7 @@ StressTensor stress_tensor(const Snapshot& s, const SamplingVolume& v, double de
       const double w = v.fraction_inside(xi - c.branch, xi);
       if (w <= 0) continue;
       out.n_contacts += w;
-      const Vec3 f = c.fn * c.normal;
+      const Vec3 f = c.fn * c.normal + c.tangential_force; // force on i from j (Eq. 2)
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) out.contact[a][b] += w * c.branch[a] * f[b];
     }

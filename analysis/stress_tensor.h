@@ -14,9 +14,8 @@
 // makes both compressive: σ is negative under compression (tension-positive convention) and the
 // pressure is p = −tr σ / 3.
 //
-// Contact forces: the snapshot stores |F_n| along the normal and |F_t| without a direction, so
-// f_ij = F_n n_ij; the tangential part is left out of the contact sum (it vanishes for frictionless
-// or static packings, and averages out of the diagonal for isotropic tangential forces).
+// Contact forces: f_ij = F_n n_ij + F_t,ij, the tangential force vector from the snapshot's
+// /contacts/tangential_force (older snapshots without it give the normal part only).
 #include <array>
 #include <cstddef>
 #include <string>

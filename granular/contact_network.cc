@@ -25,6 +25,7 @@ ContactNetwork contact_network(const DemSystem& sys, bool include_walls) {
       c.overlap = s.overlap;
       c.fn = s.fn;
       c.ft = s.ft;
+      c.tangential_force = s.ft_vec;
       c.sliding = s.sliding != 0;
       c.age = s.age;
       net.contacts.push_back(c);
@@ -45,6 +46,7 @@ ContactNetwork contact_network(const DemSystem& sys, bool include_walls) {
         c.overlap = s.overlap;
         c.fn = s.fn;
         c.ft = s.ft;
+        c.tangential_force = s.ft_vec;
         c.sliding = s.sliding != 0;
         c.age = s.age;
         net.contacts.push_back(c);
@@ -57,7 +59,7 @@ void write_contact_network(const ContactNetwork& net, Hdf5File& f) {
   const std::size_t m = net.contacts.size();
   std::vector<std::int64_t> a(m), b(m);
   std::vector<std::int32_t> sl(m);
-  std::vector<Vec3> nrm(m), br(m);
+  std::vector<Vec3> nrm(m), br(m), tf(m);
   std::vector<double> ov(m), fn(m), ft(m), age(m);
   for (std::size_t k = 0; k < m; ++k) {
     const Contact& c = net.contacts[k];
@@ -68,6 +70,7 @@ void write_contact_network(const ContactNetwork& net, Hdf5File& f) {
     ov[k] = c.overlap;
     fn[k] = c.fn;
     ft[k] = c.ft;
+    tf[k] = c.tangential_force;
     sl[k] = c.sliding;
     age[k] = c.age;
   }
@@ -79,6 +82,7 @@ void write_contact_network(const ContactNetwork& net, Hdf5File& f) {
   f.write("/contacts/overlap", ov);
   f.write("/contacts/fn", fn);
   f.write("/contacts/ft", ft);
+  f.write("/contacts/tangential_force", tf);
   f.write("/contacts/sliding", sl);
   f.write("/contacts/age", age);
 }
@@ -95,9 +99,12 @@ ContactNetwork read_contact_network(const Hdf5File& f) {
   const auto ft = f.read_doubles("/contacts/ft");
   const auto sl = f.read_int32("/contacts/sliding");
   const auto age = f.read_doubles("/contacts/age");
+  const bool has_tf = f.has("/contacts/tangential_force");
+  const auto tf = has_tf ? f.read_vec3("/contacts/tangential_force") : std::vector<Vec3>();
   net.contacts.resize(a.size());
   for (std::size_t k = 0; k < a.size(); ++k)
-    net.contacts[k] = Contact{a[k], b[k], nrm[k], br[k], ov[k], fn[k], ft[k], sl[k] != 0, age[k]};
+    net.contacts[k] = Contact{a[k], b[k], nrm[k], br[k], ov[k], fn[k], ft[k],
+                              has_tf ? tf[k] : Vec3{}, sl[k] != 0, age[k]};
   return net;
 }
 

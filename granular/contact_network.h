@@ -20,6 +20,7 @@ struct Contact {
   double overlap = 0;       // m
   double fn = 0;            // normal force magnitude, N
   double ft = 0;            // tangential force magnitude, N
+  Vec3 tangential_force{};  // tangential force on grain i, N (on j: minus it)
   bool sliding = false;     // |F_t| = mu_c |F_n| at the last step
   double age = 0;           // time in contact, s
 };
@@ -33,7 +34,7 @@ struct ContactNetwork {
 ContactNetwork contact_network(const DemSystem& system, bool include_walls = true);
 
 // HDF5 group layout written into each snapshot (datasets under /contacts/): id_i, id_j, normal,
-// branch, overlap, fn, ft, sliding, age.
+// branch, overlap, fn, ft, tangential_force, sliding, age.
 void write_contact_network(const ContactNetwork& net, Hdf5File& f);
 ContactNetwork read_contact_network(const Hdf5File& f);
 

@@ -10,6 +10,7 @@ struct ContactState {
   double theta = 0;  // rate-and-state variable [s] (unused by the other friction laws)
   double fn = 0;     // last normal force magnitude [N]
   double ft = 0;     // last tangential force magnitude [N]
+  Vec3 ft_vec{};     // last tangential force on the first grain [N]
   double overlap = 0;// last overlap [m]
   int sliding = 0;   // 1 when |F_t| reached mu_c |F_n| in the last step
   bool touching() const { return age > 0; }

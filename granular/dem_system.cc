@@ -39,6 +39,7 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
       s.age += dt;
       s.fn = nf.fn;
       s.ft = 0;
+      s.ft_vec = {};
       s.overlap = delta;
       return nf.fn * n;
     } else {
@@ -86,6 +87,7 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
     s.age += dt;
     s.fn = nf.fn;
     s.ft = norm(ft);
+    s.ft_vec = ft;
     s.overlap = delta;
     if constexpr (Rolling) {
       // Constant directional torque (CDT, Zhou et al. 1999): M_r = -mu_r R* F_n w_rel/|w_rel|.
