@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The DEM side-by-side benchmark (docs/performance.md): builds airgrain (Release, -O3), runs
+# dem_vs_liggghts (airgrain 1 thread vs LIGGGHTS 1 process on the shaken slab, then airgrain alone
+# from 1e3 to 1e6 grains) and a perf profile of airgrain at N = 5e4. About 6 minutes on 2 cores.
+#   bench/run_dem_benchmark.sh [build-dir] [extra dem_vs_liggghts options]
+#   e.g. bench/run_dem_benchmark.sh build --sizes 10000,50000,200000
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${1:-$root/build-bench}"
+[ $# -gt 0 ] && shift
+work="$build/bench_work"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DAIRGRAIN_BUILD_BENCH=ON >/dev/null
+cmake --build "$build" --target dem_vs_liggghts -j"$(nproc)" >/dev/null
+exe="$build/bench/dem_vs_liggghts"
+mkdir -p "$work"
+echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores;" \
+     "compiler: $(${CXX:-c++} --version | head -1); flags: -O3 -DNDEBUG (Release)"
+echo "# commit: $(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
+"$exe" --work "$work" --sizes 10000,50000 --steps 2000 --reps 3 \
+       --scaling 1000,10000,50000,100000,200000,1000000 "$@"
+if command -v perf >/dev/null && [ "${AIRGRAIN_BENCH_PERF:-1}" = 1 ]; then
+  echo
+  echo "# perf profile of airgrain, N = 50000, 1000 steps (self time per symbol, top 25)"
+  if perf record -q -o "$work/perf.data" -- "$exe" airgrain "$work/packing_50000.dump" 1000 \
+       >/dev/null 2>&1; then
+    perf report -i "$work/perf.data" --no-children --sort symbol --stdio 2>/dev/null \
+      | grep -v '^#' | grep -v '^$' | head -25 | cut -c1-150
+  else
+    echo "perf record failed (perf_event_paranoid = $(cat /proc/sys/kernel/perf_event_paranoid))"
+  fi
+  echo
+  echo "# airgrain's own phase timers, N = 50000, 1000 steps"
+  "$exe" airgrain "$work/packing_50000.dump" 1000 --timers 2>&1
+fi
