@@ -15,7 +15,8 @@
 //
 // Modes:
 //   dem_vs_liggghts [--sizes 10000,50000] [--steps 2000] [--reps 3]
-//                   [--scaling 1000,10000,50000,100000] [--work DIR]       the whole benchmark
+//                   [--scaling 1000,10000,50000,100000] [--scaling-steps 1000] [--work DIR]
+//                                                      the whole benchmark
 //   dem_vs_liggghts prepare N DUMP                     write the packing of N grains
 //   dem_vs_liggghts airgrain DUMP STEPS [--timers]     one timed airgrain run (prints a RESULT line)
 //   dem_vs_liggghts liggghts DUMP STEPS DIR            one timed LIGGGHTS run in DIR (RESULT line)
@@ -193,9 +194,9 @@ int run_airgrain(const fs::path& dump, std::int64_t steps, bool timers) {
   sys.run(steps);
   const double loop = now() - t0;
   if (timers) std::fprintf(stderr, "%s", table.report(loop).c_str());
-  std::printf("RESULT code=airgrain n=%zu steps=%lld loop_s=%.6f hwm_kb=%ld contacts=%zu\n",
+  std::printf("RESULT code=airgrain n=%zu steps=%lld loop_s=%.6f hwm_kb=%ld contacts=%zu ke=%.6g\n",
               sys.particles.n_local(), (long long)steps, loop, vm_hwm_kb(),
-              sys.diagnostics.n_contacts);
+              sys.diagnostics.n_contacts, sys.kinetic_energy());
   return 0;
 }
 
@@ -316,7 +317,7 @@ int full_benchmark(int argc, char** argv) {
   std::vector<std::size_t> sizes{10000, 50000};
   std::vector<std::size_t> scaling{1000, 10000, 50000, 100000};
   std::int64_t steps = 2000;
-  double scaling_work = 2e8; // particle-steps per scaling run (steps = work / N, 200..5000)
+  std::int64_t scaling_steps = 1000; // the same for every N, so each N does the same physics
   int reps = 3;
   fs::path work = "bench_work";
   for (int i = 1; i < argc; ++i) {
@@ -326,7 +327,7 @@ int full_benchmark(int argc, char** argv) {
     else if (a == "--scaling") scaling = parse_list(next());
     else if (a == "--steps") steps = std::stoll(next());
     else if (a == "--reps") reps = std::stoi(next());
-    else if (a == "--scaling-work") scaling_work = std::stod(next());
+    else if (a == "--scaling-steps") scaling_steps = std::stoll(next());
     else if (a == "--work") work = next();
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
@@ -381,16 +382,22 @@ int full_benchmark(int argc, char** argv) {
   }
   std::printf("# airgrain_2t: not available (airgrain's DEM loop has no threading yet)\n");
   std::printf("\n# airgrain alone, 1 thread: cost per particle-step against N\n");
-  std::printf("%-8s %8s %12s %14s %14s %12s\n", "N", "steps", "loop_s", "ps/s", "ns/ps",
-              "B/grain");
+  std::printf("%-8s %8s %12s %14s %14s %12s %14s\n", "N", "steps", "loop_s", "ps/s", "ns/ps",
+              "B/grain", "dB/added_grain");
+  std::size_t n_prev = 0;
+  long hwm_prev = 0;
   for (std::size_t n : scaling) {
     const fs::path d = packing(n);
-    const std::int64_t st =
-        std::clamp<std::int64_t>(std::int64_t(scaling_work / double(n)), 200, 5000);
+    const std::int64_t st = scaling_steps;
     const Result a = child({"airgrain", d.string(), std::to_string(st)});
-    std::printf("%-8zu %8lld %12.3f %14.4g %14.1f %12.0f\n", n, (long long)st, a.loop_s,
+    char inc[32] = "-";
+    if (n_prev > 0 && n > n_prev)
+      std::snprintf(inc, sizeof inc, "%.0f", (a.hwm_kb - hwm_prev) * 1024.0 / double(n - n_prev));
+    std::printf("%-8zu %8lld %12.3f %14.4g %14.1f %12.0f %14s\n", n, (long long)st, a.loop_s,
                 n * double(st) / a.loop_s, a.loop_s / (n * double(st)) * 1e9,
-                a.hwm_kb * 1024.0 / n);
+                a.hwm_kb * 1024.0 / n, inc);
+    n_prev = n;
+    hwm_prev = a.hwm_kb;
     std::fflush(stdout);
   }
   return 0;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The DEM side-by-side benchmark (docs/performance.md): builds airgrain (Release, -O3), runs
 # dem_vs_liggghts (airgrain 1 thread vs LIGGGHTS 1 process on the shaken slab, then airgrain alone
-# from 1e3 to 1e6 grains) and a perf profile of airgrain at N = 5e4. About 6 minutes on 2 cores.
+# from 1e3 to 1e6 grains) and a perf profile of airgrain at N = 5e4. About 8 minutes on 2 cores (set AIRGRAIN_BENCH_PERF=0 to skip the profile).
 #   bench/run_dem_benchmark.sh [build-dir] [extra dem_vs_liggghts options]
 #   e.g. bench/run_dem_benchmark.sh build --sizes 10000,50000,200000
 set -euo pipefail
@@ -11,8 +11,10 @@ build="${1:-$root/build-bench}"
 work="$build/bench_work"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DAIRGRAIN_BUILD_BENCH=ON >/dev/null
 cmake --build "$build" --target dem_vs_liggghts -j"$(nproc)" >/dev/null
-exe="$build/bench/dem_vs_liggghts"
 mkdir -p "$work"
+# A private copy: a rebuild of the build tree during the run must not swap the binary under it.
+cp "$build/bench/dem_vs_liggghts" "$work/dem_vs_liggghts"
+exe="$work/dem_vs_liggghts"
 echo "# machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores;" \
      "compiler: $(${CXX:-c++} --version | head -1); flags: -O3 -DNDEBUG (Release)"
 echo "# commit: $(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
