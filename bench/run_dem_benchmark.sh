@@ -26,7 +26,7 @@ if command -v perf >/dev/null && [ "${AIRGRAIN_BENCH_PERF:-1}" = 1 ]; then
   if perf record -q -o "$work/perf.data" -- "$exe" airgrain "$work/packing_50000.dump" 1000 \
        >/dev/null 2>&1; then
     perf report -i "$work/perf.data" --no-children --sort symbol --stdio 2>/dev/null \
-      | grep -v '^#' | grep -v '^$' | head -25 | cut -c1-150
+      | grep -v '^#' | grep -v '^$' | head -25 | cut -c1-150 || true
   else
     echo "perf record failed (perf_event_paranoid = $(cat /proc/sys/kernel/perf_event_paranoid))"
   fi
