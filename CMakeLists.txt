@@ -44,14 +44,13 @@ if(AIRGRAIN_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
-# Version string from git, for run.json.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE AIRGRAIN_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT AIRGRAIN_GIT_VERSION)
-  set(AIRGRAIN_GIT_VERSION "unknown")
-endif()
-configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+# Version string from git for run.json, refreshed at every build (not only at configure time).
+set(AIRGRAIN_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/core/version.h)
+set(AIRGRAIN_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${AIRGRAIN_VERSION_HEADER}
+    -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${AIRGRAIN_VERSION_ARGS})
+add_custom_target(airgrain_version ALL COMMAND ${CMAKE_COMMAND} ${AIRGRAIN_VERSION_ARGS}
+                  BYPRODUCTS ${AIRGRAIN_VERSION_HEADER} COMMENT "git version")
 
 # Every target includes from the repository root: #include "granular/contact_laws.h".
 include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

@@ -17,3 +17,4 @@ target_include_directories(airgrain_core SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
 target_link_libraries(airgrain_core PUBLIC ${DEAL_II_TARGET_RELEASE} ${AIRGRAIN_HDF5_LIBRARY} PNG::PNG
                       Threads::Threads)
 target_compile_definitions(airgrain_core PUBLIC ${DEAL_II_USER_DEFINITIONS})
+add_dependencies(airgrain_core airgrain_version)

@@ -13,18 +13,26 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--output" || a == "-o") cl.output_dir = value_of(i, a);
-    else if (a == "--set") cl.overrides.push_back(value_of(i, a));
-    else if (a == "--restart") cl.restart_dir = value_of(i, a);
-    else if (a == "--overwrite") cl.overwrite = true;
-    else if (a == "--quiet" || a == "-q") cl.quiet = true;
-    else if (a == "--print-parameters") cl.print_parameters = true;
-    else if (a == "--help" || a == "-h") cl.help = true;
+    if (a == "--output" || a == "-o")
+      cl.output_dir = value_of(i, a);
+    else if (a == "--set")
+      cl.overrides.push_back(value_of(i, a));
+    else if (a == "--restart")
+      cl.restart_dir = value_of(i, a);
+    else if (a == "--overwrite")
+      cl.overwrite = true;
+    else if (a == "--quiet" || a == "-q")
+      cl.quiet = true;
+    else if (a == "--print-parameters")
+      cl.print_parameters = true;
+    else if (a == "--help" || a == "-h")
+      cl.help = true;
     else if (!a.empty() && a[0] == '-')
       throw InputError("command line", "option", a,
                        "--output DIR, --set section/entry=value, --restart DIR, --overwrite, "
                        "--quiet, --print-parameters, --help");
-    else if (cl.case_file.empty()) cl.case_file = a;
+    else if (cl.case_file.empty())
+      cl.case_file = a;
     else
       throw InputError("command line", "case file", a, "exactly one parameter file");
   }

@@ -25,7 +25,9 @@ Hdf5File::~Hdf5File() {
   if (file_ >= 0) H5Fclose(file_);
 }
 
-void Hdf5File::flush() { check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_); }
+void Hdf5File::flush() {
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_);
+}
 
 void Hdf5File::make_groups(const std::string& name) {
   std::size_t pos = 0;

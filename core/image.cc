@@ -42,9 +42,7 @@ void Image::draw_sphere(double cx, double cy, double r, Rgb base) {
       const double l2 = lambert * lambert, l4 = l2 * l2, l8 = l4 * l4;
       const double spec = l8 * l8 * l8; // lambert^24
       const double s = 0.25 + 0.75 * lambert;
-      auto ch = [&](std::uint8_t v) {
-        return std::uint8_t(std::min(255.0, v * s + 200.0 * spec));
-      };
+      auto ch = [&](std::uint8_t v) { return std::uint8_t(std::min(255.0, v * s + 200.0 * spec)); };
       at(x, y) = Rgb{ch(base.r), ch(base.g), ch(base.b)};
     }
 }

@@ -10,11 +10,21 @@ std::string JsonWriter::escape(const std::string& s) {
   r.reserve(s.size() + 2);
   for (char c : s) {
     switch (c) {
-    case '"': r += "\\\""; break;
-    case '\\': r += "\\\\"; break;
-    case '\n': r += "\\n"; break;
-    case '\t': r += "\\t"; break;
-    case '\r': r += "\\r"; break;
+    case '"':
+      r += "\\\"";
+      break;
+    case '\\':
+      r += "\\\\";
+      break;
+    case '\n':
+      r += "\\n";
+      break;
+    case '\t':
+      r += "\\t";
+      break;
+    case '\r':
+      r += "\\r";
+      break;
     default:
       if (static_cast<unsigned char>(c) < 0x20) {
         char buf[8];

@@ -34,8 +34,8 @@ std::string with_offending_line(const std::string& file, const std::string& mess
   for (long k = 1; k <= n && std::getline(in, line); ++k)
     if (k == n) {
       const auto b = line.find_first_not_of(" \t"), e = line.find_last_not_of(" \t\r");
-      if (b != std::string::npos) return message + " [line " + std::to_string(n) + ": '" +
-                                         line.substr(b, e - b + 1) + "']";
+      if (b != std::string::npos)
+        return message + " [line " + std::to_string(n) + ": '" + line.substr(b, e - b + 1) + "']";
     }
   return message;
 }
@@ -50,7 +50,8 @@ void parse_parameters(dealii::ParameterHandler& prm, const std::string& file,
     if (ext != ".prm" && ext != ".json")
       throw InputError(file, "parameter file extension", ext, ".prm or .json");
     try {
-      prm.parse_input(file, "", /*skip_undefined=*/false, /*assert_mandatory_entries_are_found=*/false);
+      prm.parse_input(file, "", /*skip_undefined=*/false,
+                      /*assert_mandatory_entries_are_found=*/false);
     } catch (const dealii::ExceptionBase& e) {
       throw InputError::from_message(file, with_offending_line(file, exception_text(e)));
     } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #pragma once
 // Parameter files through deal.II's ParameterHandler (DESIGN.md §5): every entry declared with its
-// default, its pattern (the allowed range) and its documentation. Parsing errors, unknown entries and
+// default, its pattern (the allowed range) and its documentation. Parsing errors, unknown entries
+// and
 // --set overrides that do not match become InputError naming the file, the entry, the value and the
 // pattern, so executables stop with exit code 2 before the run starts.
 #include <iosfwd>

@@ -52,7 +52,8 @@ void commit_file_atomically(const std::string& tmp, const std::string& path) {
   fsync_path(tmp);
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {

@@ -10,7 +10,8 @@ class RunDirectory {
 public:
   enum class Policy { fresh, overwrite, restart };
 
-  // Checks only: throws InputError when `path` exists and policy is fresh, or is missing on restart.
+  // Checks only: throws InputError when `path` exists and policy is fresh, or is missing on
+  // restart.
   static void check_usable(const std::string& path, Policy policy);
   // Creates (or for overwrite, empties) the directory; call after all input is validated.
   RunDirectory(const std::string& path, Policy policy);

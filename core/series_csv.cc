@@ -25,8 +25,7 @@ SeriesCsv::SeriesCsv(const std::string& path, const std::vector<std::string>& co
         continue;
       }
       if (line.empty()) continue;
-      if (std::stod(line.substr(0, line.find(','))) <= keep)
-        kept += line + "\n";
+      if (std::stod(line.substr(0, line.find(','))) <= keep) kept += line + "\n";
     }
   }
   file_ = std::fopen(path.c_str(), "w");

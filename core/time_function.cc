@@ -25,7 +25,9 @@ TimeFunction& TimeFunction::operator=(const TimeFunction&) = default;
 TimeFunction::TimeFunction(TimeFunction&&) noexcept = default;
 TimeFunction& TimeFunction::operator=(TimeFunction&&) noexcept = default;
 
-TimeFunction TimeFunction::none() { return TimeFunction(); }
+TimeFunction TimeFunction::none() {
+  return TimeFunction();
+}
 
 TimeFunction TimeFunction::sinusoidal(double amplitude, double angular_frequency, double phase) {
   TimeFunction f;
@@ -66,8 +68,10 @@ TimeFunction TimeFunction::expression(const std::string& expr, const std::string
 
 double TimeFunction::value(double t) const {
   switch (kind_) {
-  case Kind::none: return 0.0;
-  case Kind::sinusoidal: return amplitude_ * std::sin(omega_ * t + phase_);
+  case Kind::none:
+    return 0.0;
+  case Kind::sinusoidal:
+    return amplitude_ * std::sin(omega_ * t + phase_);
   case Kind::expression: {
     auto& fp = const_cast<dealii::FunctionParser<1>&>(parsed_->position);
     fp.set_time(t);
@@ -79,8 +83,10 @@ double TimeFunction::value(double t) const {
 
 double TimeFunction::derivative(double t) const {
   switch (kind_) {
-  case Kind::none: return 0.0;
-  case Kind::sinusoidal: return amplitude_ * omega_ * std::cos(omega_ * t + phase_);
+  case Kind::none:
+    return 0.0;
+  case Kind::sinusoidal:
+    return amplitude_ * omega_ * std::cos(omega_ * t + phase_);
   case Kind::expression: {
     if (parsed_->has_velocity) {
       auto& fp = const_cast<dealii::FunctionParser<1>&>(parsed_->velocity);
@@ -96,8 +102,10 @@ double TimeFunction::derivative(double t) const {
 
 double TimeFunction::second_derivative(double t) const {
   switch (kind_) {
-  case Kind::none: return 0.0;
-  case Kind::sinusoidal: return -amplitude_ * omega_ * omega_ * std::sin(omega_ * t + phase_);
+  case Kind::none:
+    return 0.0;
+  case Kind::sinusoidal:
+    return -amplitude_ * omega_ * omega_ * std::sin(omega_ * t + phase_);
   case Kind::expression: {
     const double h = 1e-5;
     return (value(t + h) - 2 * value(t) + value(t - h)) / (h * h);
@@ -109,11 +117,15 @@ double TimeFunction::second_derivative(double t) const {
 std::string TimeFunction::describe() const {
   std::ostringstream os;
   switch (kind_) {
-  case Kind::none: os << "at rest"; break;
+  case Kind::none:
+    os << "at rest";
+    break;
   case Kind::sinusoidal:
     os << amplitude_ << " sin(" << omega_ << " t + " << phase_ << ")";
     break;
-  case Kind::expression: os << expr_; break;
+  case Kind::expression:
+    os << expr_;
+    break;
   }
   return os.str();
 }

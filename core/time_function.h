@@ -1,6 +1,6 @@
 #pragma once
-// A prescribed displacement d(t) and its velocity d'(t), for wall motion: none, A sin(omega t + phase),
-// or any expression of t parsed with deal.II's FunctionParser (muparser syntax, e.g.
+// A prescribed displacement d(t) and its velocity d'(t), for wall motion: none, A sin(omega t +
+// phase), or any expression of t parsed with deal.II's FunctionParser (muparser syntax, e.g.
 // "0.0017*sin(2*pi*30.8*t)"). The velocity of a parsed expression is its own parsed derivative when
 // given, else a central difference with step 1e-7 s (error ~ 1e-14 d''' relative, below the DEM's).
 #include <memory>

@@ -36,9 +36,9 @@ public:
         : table_(t), handle_(handle), start_(std::chrono::steady_clock::now()) {}
     ~Scope() {
       if (handle_ >= 0)
-        table_.add_time(handle_, std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                               start_)
-                                     .count());
+        table_.add_time(
+            handle_,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
     }
     Scope(const Scope&) = delete;
     Scope& operator=(const Scope&) = delete;

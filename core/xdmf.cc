@@ -6,8 +6,9 @@ namespace airgrain {
 
 std::string particle_xdmf(const std::vector<XdmfSnapshot>& snapshots,
                           const std::vector<XdmfAttribute>& attributes) {
-  std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
-                  "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  std::string x =
+      "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   char buf[512];
   for (const auto& s : snapshots) {
     const unsigned long n = static_cast<unsigned long>(s.n_particles);

@@ -15,7 +15,7 @@ struct XdmfSnapshot {
 
 struct XdmfAttribute {
   std::string name;
-  int components; // 1 or 3
+  int components;                    // 1 or 3
   std::string number_type = "Float"; // Float (8 bytes) or Int (8 bytes)
 };
 

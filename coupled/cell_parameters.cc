@@ -31,9 +31,12 @@ void CellParameters::declare(ParameterHandler& prm) {
                     "annulus: the full annular cell of the paper; sector: an annular sector with "
                     "periodic angular boundaries; slab: the unrolled gap, periodic along the "
                     "circumference (x), walls across the gap (y).");
-  prm.declare_entry("inner radius", "0.03", Patterns::Double(1e-4), "R0, radius of the inner cylinder [m]");
-  prm.declare_entry("gap", "0.0021", Patterns::Double(1e-5), "t, radial gap between the cylinders [m]");
-  prm.declare_entry("inner height", "0.12", Patterns::Double(1e-4), "Height of the inner cylinder [m]");
+  prm.declare_entry("inner radius", "0.03", Patterns::Double(1e-4),
+                    "R0, radius of the inner cylinder [m]");
+  prm.declare_entry("gap", "0.0021", Patterns::Double(1e-5),
+                    "t, radial gap between the cylinders [m]");
+  prm.declare_entry("inner height", "0.12", Patterns::Double(1e-4),
+                    "Height of the inner cylinder [m]");
   prm.declare_entry("outer height", "0.085", Patterns::Double(1e-4),
                     "Height of the outer cylinder, open to the atmosphere at its top [m]");
   prm.declare_entry("sector angle", "10", Patterns::Double(0.01, 180),
@@ -53,7 +56,8 @@ void CellParameters::declare(ParameterHandler& prm) {
                     "Bead sizes: one diameter; uniform in diameter +- spread; gaussian with "
                     "standard deviation spread, truncated at 2 standard deviations");
   prm.declare_entry("size spread", "55e-6", Patterns::Double(0), "Size spread [m] (paper: 55e-6)");
-  prm.declare_entry("density", "2500", Patterns::Double(1), "Bead density [kg/m^3] (Table I, corrected)");
+  prm.declare_entry("density", "2500", Patterns::Double(1),
+                    "Bead density [kg/m^3] (Table I, corrected)");
   prm.declare_entry("youngs modulus", "63e9", Patterns::Double(1e3), "Young's modulus E [Pa]");
   prm.declare_entry("poisson ratio", "0.22", Patterns::Double(0, 0.5), "Poisson ratio nu");
   prm.declare_entry("restitution", "0.9", Patterns::Double(1e-4, 1.0),
@@ -73,7 +77,8 @@ void CellParameters::declare(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Vibration");
-  prm.declare_entry("amplitude", "0.0017", Patterns::Double(0), "A in z = A sin(w t) [m] (paper: 0.17 cm)");
+  prm.declare_entry("amplitude", "0.0017", Patterns::Double(0),
+                    "A in z = A sin(w t) [m] (paper: 0.17 cm)");
   prm.declare_entry("frequency", "30.8", Patterns::Double(0), "w / 2 pi [Hz]");
   prm.declare_entry("Gamma", "0", Patterns::Double(0),
                     "Peak acceleration A w^2 / g; when > 0 it sets the frequency");
@@ -93,26 +98,34 @@ void CellParameters::declare(ParameterHandler& prm) {
                     "coulomb: constant mu; velocity weakening: Eq. (1) mu_c = mu_d + (mu_s - "
                     "mu_d) exp(-C V_rel); rate and state: Dieterich aging law");
   prm.declare_entry("static friction", "0.6", Patterns::Double(0), "mu_s of Eq. (1)");
-  prm.declare_entry("dynamic friction", "0.47", Patterns::Double(0), "mu_d of Eq. (1) (= tan theta_d)");
+  prm.declare_entry("dynamic friction", "0.47", Patterns::Double(0),
+                    "mu_d of Eq. (1) (= tan theta_d)");
   prm.declare_entry("decay coefficient", "10", Patterns::Double(0), "C of Eq. (1) [s/m]");
   prm.declare_entry("coulomb friction", "0.5", Patterns::Double(0), "mu of the constant law");
   prm.declare_entry("rate state mu0", "0.47", Patterns::Double(0), "mu_0 at V_0 in steady state");
   prm.declare_entry("rate state a", "0.01", Patterns::Double(0), "Direct effect a");
   prm.declare_entry("rate state b", "0.015", Patterns::Double(0), "Evolution effect b");
-  prm.declare_entry("rate state Dc", "1e-6", Patterns::Double(1e-15), "Critical slip distance D_c [m]");
+  prm.declare_entry("rate state Dc", "1e-6", Patterns::Double(1e-15),
+                    "Critical slip distance D_c [m]");
   prm.declare_entry("rate state V0", "1e-3", Patterns::Double(1e-15), "Reference speed V_0 [m/s]");
   prm.declare_entry("rolling friction", "0.0", Patterns::Double(0),
                     "mu_r of the constant-torque rolling resistance (effect 'rolling resistance')");
-  prm.declare_entry("linear stiffness", "1e4", Patterns::Double(1e-6), "k_n of the linear model [N/m]");
+  prm.declare_entry("linear stiffness", "1e4", Patterns::Double(1e-6),
+                    "k_n of the linear model [N/m]");
   prm.declare_entry("restitution mapping", "exact", Patterns::Selection("exact|liggghts"),
                     "exact: damping calibrated so collisions rebound at e; liggghts: Tsuji's "
                     "formula as LIGGGHTS (for side-by-side runs)");
+  prm.declare_entry("tangential cap", "total", Patterns::Selection("total|liggghts"),
+                    "total: the Coulomb limit caps spring + dashpot (physical Coulomb); liggghts: "
+                    "it caps the spring alone and the dashpot is added while sticking (LIGGGHTS 3.x "
+                    "'tangential history', for side-by-side runs)");
   prm.declare_entry("tangential damping", "true", Patterns::Bool(),
                     "Viscous damping of the tangential spring while sticking (LIGGGHTS default)");
   prm.leave_subsection();
 
   prm.enter_subsection("Time");
-  prm.declare_entry("time step", "1e-6", Patterns::Double(1e-15), "DEM time step dt [s]");
+  prm.declare_entry("time step", "2e-8", Patterns::Double(1e-15),
+                    "DEM time step dt [s] (default safe for 330 um glass beads: 0.2 t_R = 3.5e-8 s)");
   prm.declare_entry("end time", "0.1", Patterns::Double(0), "Simulated time after settling [s]");
   prm.declare_entry("settle time", "0.02", Patterns::Double(0),
                     "Settling of the fill under gravity before the vibration starts [s]");
@@ -123,11 +136,15 @@ void CellParameters::declare(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Output");
-  prm.declare_entry("snapshot interval", "0.01", Patterns::Double(0), "HDF5 snapshots every ... s (0: off)");
+  prm.declare_entry("snapshot interval", "0.01", Patterns::Double(0),
+                    "HDF5 snapshots every ... s (0: off)");
   prm.declare_entry("series interval", "1e-4", Patterns::Double(0), "series.csv rows every ... s");
-  prm.declare_entry("view interval", "0.02", Patterns::Double(0), "Front-view PNG pictures every ... s (0: off)");
-  prm.declare_entry("checkpoint interval", "0.05", Patterns::Double(0), "Checkpoints every ... s (0: only at the end)");
-  prm.declare_entry("view width", "1000", Patterns::Integer(64, 8192), "Width of the PNG views [pixels]");
+  prm.declare_entry("view interval", "0.02", Patterns::Double(0),
+                    "Front-view PNG pictures every ... s (0: off)");
+  prm.declare_entry("checkpoint interval", "0.05", Patterns::Double(0),
+                    "Checkpoints every ... s (0: only at the end)");
+  prm.declare_entry("view width", "1000", Patterns::Integer(64, 8192),
+                    "Width of the PNG views [pixels]");
   prm.leave_subsection();
 
   prm.enter_subsection("Watchdog");
@@ -179,8 +196,10 @@ void CellParameters::parse(ParameterHandler& prm) {
 
   prm.enter_subsection("Walls");
   const std::string wm = prm.get("material");
-  if (wm == "glass") wall_material = grain_material;
-  else if (wm == "plexiglas") wall_material = Material::plexiglas();
+  if (wm == "glass")
+    wall_material = grain_material;
+  else if (wm == "plexiglas")
+    wall_material = Material::plexiglas();
   else {
     wall_material = Material::plexiglas();
     wall_material.youngs_modulus = prm.get_double("youngs modulus");
@@ -216,8 +235,10 @@ void CellParameters::parse(ParameterHandler& prm) {
   rolling_friction = prm.get_double("rolling friction");
   linear_stiffness = prm.get_double("linear stiffness");
   restitution_mapping = prm.get("restitution mapping") == "liggghts" ? RestitutionMapping::liggghts
-                                                                      : RestitutionMapping::exact;
+                                                                     : RestitutionMapping::exact;
   tangential_damping = prm.get_bool("tangential damping");
+  tangential_cap =
+      prm.get("tangential cap") == "liggghts" ? TangentialCap::liggghts : TangentialCap::total;
   prm.leave_subsection();
 
   prm.enter_subsection("Time");
@@ -261,8 +282,8 @@ void CellParameters::parse(ParameterHandler& prm) {
                      "at most Cell/inner height = " + num(inner_height) + " m");
   if (sizes.max_diameter() >= gap)
     throw InputError(f, "Grains/diameter", num(sizes.diameter),
-                     "largest bead (" + num(sizes.max_diameter()) + " m) below Cell/gap = " +
-                         num(gap) + " m");
+                     "largest bead (" + num(sizes.max_diameter()) +
+                         " m) below Cell/gap = " + num(gap) + " m");
   if (sizes.kind != SizeDistribution::monodisperse &&
       sizes.spread >= (sizes.kind == SizeDistribution::gaussian ? 0.5 : 1.0) * sizes.diameter)
     throw InputError(f, "Grains/size spread", num(sizes.spread),
@@ -284,6 +305,11 @@ void CellParameters::parse(ParameterHandler& prm) {
   if (geometry == CellGeometry::slab && slab_length < 6 * sizes.max_diameter())
     throw InputError(f, "Cell/slab length", num(slab_length),
                      "at least 6 bead diameters (" + num(6 * sizes.max_diameter()) + " m)");
+  if (geometry == CellGeometry::sector &&
+      inner_radius * sector_angle_deg * M_PI / 180.0 < 6 * sizes.max_diameter())
+    throw InputError(f, "Cell/sector angle", num(sector_angle_deg),
+                     "an arc at the inner radius of at least 6 bead diameters (>= " +
+                         num(6 * sizes.max_diameter() / inner_radius * 180.0 / M_PI) + " degrees)");
   if (!import_dump.empty() && !std::ifstream(import_dump))
     throw InputError(f, "Grains/import dump", import_dump, "an existing dump file");
 }
@@ -317,6 +343,7 @@ DemSettings CellParameters::dem_settings() const {
   s.rolling_friction = rolling_friction;
   s.restitution_mapping = restitution_mapping;
   s.tangential_damping = tangential_damping;
+  s.tangential_cap = tangential_cap;
   return s;
 }
 

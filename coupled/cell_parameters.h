@@ -50,8 +50,9 @@ struct CellParameters {
   double linear_stiffness = 1e4;
   RestitutionMapping restitution_mapping = RestitutionMapping::exact;
   bool tangential_damping = true;
+  TangentialCap tangential_cap = TangentialCap::total;
   // Time
-  double dt = 1e-6;
+  double dt = 2e-8;
   double end_time = 0.1;
   double settle_time = 0.02;
   bool accept_unsafe_dt = false;

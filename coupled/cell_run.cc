@@ -122,6 +122,7 @@ private:
   void write_checkpoint();
   void write_manifest(const std::string& status, const std::string& message);
   double bed_top() const;
+  int stop_unstable(const WatchdogReport& r, ProgressDisplay& progress, const Stopwatch& loop);
 
   CommandLine cl_;
   dealii::ParameterHandler prm_;
@@ -182,8 +183,7 @@ void CellRun::write_series_row() {
     mz += g.mass[i] * cell_frame_z(scene_, g.x[i].z, sys.time);
   }
   const double com = mz / m;
-  const double floor_load =
-      scene_.floor_wall >= 0 ? -sys.wall_forces()[scene_.floor_wall].z : 0.0;
+  const double floor_load = scene_.floor_wall >= 0 ? -sys.wall_forces()[scene_.floor_wall].z : 0.0;
   const double phase = std::fmod(p_.angular_frequency() * sys.time / (2 * M_PI), 1.0);
   series_->row({sys.time, scene_.cell_motion.value(sys.time), phase, sys.kinetic_energy(),
                 sys.rotational_energy(), com, bed_top(), double(sys.diagnostics.n_contacts),
@@ -213,6 +213,16 @@ void CellRun::write_snapshot() {
                                                    {"velocity", 3},
                                                    {"angular_velocity", 3},
                                                    {"force", 3}}));
+}
+
+int CellRun::stop_unstable(const WatchdogReport& r, ProgressDisplay& progress,
+                           const Stopwatch& loop) {
+  progress.finish();
+  loop_seconds_ = loop.seconds();
+  std::cerr << "airgrain-cell: numerical instability: " << r.message
+            << "\n  the last good checkpoint is kept in " << dir_->file("checkpoints") << "\n";
+  write_manifest("numerical instability", r.message);
+  return exit_numerical_instability;
 }
 
 void CellRun::write_view() {
@@ -327,9 +337,9 @@ int CellRun::execute() {
   const bool restart = !cl_.restart_dir.empty();
   std::string out = restart ? cl_.restart_dir : cl_.output_dir;
   if (out.empty()) out = "runs/" + fs::path(p_.source_file).stem().string();
-  const auto policy = restart ? RunDirectory::Policy::restart
-                              : (cl_.overwrite ? RunDirectory::Policy::overwrite
-                                               : RunDirectory::Policy::fresh);
+  const auto policy =
+      restart ? RunDirectory::Policy::restart
+              : (cl_.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh);
   RunDirectory::check_usable(out, policy);
   std::string checkpoint;
   if (restart) {
@@ -353,11 +363,14 @@ int CellRun::execute() {
                               ? p_.impact_speed
                               : p_.amplitude * w + std::sqrt(2 * 9.81 * p_.sizes.diameter);
   limits_ = time_step_limits(sys, v_impact);
-  if (p_.dt > limits_.max_dt() && !p_.accept_unsafe_dt)
-    throw InputError(p_.source_file, "Time/time step", std::to_string(p_.dt),
-                     "at most " + std::to_string(limits_.max_dt()) + " s (" +
-                         limits_.explain(p_.dt) +
+  if (p_.dt > limits_.max_dt() && !p_.accept_unsafe_dt) {
+    char dt_text[32], lim_text[32];
+    std::snprintf(dt_text, sizeof dt_text, "%g", p_.dt);
+    std::snprintf(lim_text, sizeof lim_text, "%.4g", limits_.max_dt());
+    throw InputError(p_.source_file, "Time/time step", dt_text,
+                     std::string("at most ") + lim_text + " s (" + limits_.explain(p_.dt) +
                          "), or set Time/accept unsafe time step = true");
+  }
   for (std::size_t i = 0; i < sys.particles.n_local(); ++i) weight_ += sys.particles.mass[i] * 9.81;
 
   dir_ = std::make_unique<RunDirectory>(out, policy);
@@ -367,9 +380,9 @@ int CellRun::execute() {
   install_interrupt_handlers();
   const bool quiet = cl_.quiet;
   if (!quiet)
-    std::cerr << "airgrain-cell " << git_version << ": " << scene_.describe() << "; Gamma = "
-              << p_.gamma_value() << "; " << sys.describe_models() << "\n  " << limits_.explain(p_.dt)
-              << "\n";
+    std::cerr << "airgrain-cell " << git_version << ": " << scene_.describe()
+              << "; Gamma = " << p_.gamma_value() << "; " << sys.describe_models() << "\n  "
+              << limits_.explain(p_.dt) << "\n";
 
   sys.attach_timers(&timers_);
   t_output_ = timers_.add("output", TimerTable::Kind::phase);
@@ -408,6 +421,16 @@ int CellRun::execute() {
       for (std::int64_t k = 0; k < n; ++k) {
         sys.step();
         prog.update(k + 1, sys.time, sys.particles.n_local());
+        if ((k + 1) % p_.check_interval == 0 || k + 1 == n) {
+          const WatchdogReport r = watchdog(scene_, p_);
+          if (!r.ok) {
+            prog.finish();
+            std::cerr << "airgrain-cell: numerical instability while settling: " << r.message
+                      << "\n";
+            write_manifest("numerical instability", "settling: " + r.message);
+            return exit_numerical_instability;
+          }
+        }
         if (pending_interrupt()) break;
       }
       prog.finish();
@@ -439,7 +462,9 @@ int CellRun::execute() {
   auto every = [&](double interval) -> std::int64_t {
     return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / p_.dt)) : 0;
   };
-  const std::int64_t n_end = std::llround(p_.end_time / p_.dt);
+  // The end step counts from the current state, so a restart may change dt.
+  const std::int64_t n_end =
+      sys.step_count + std::max<std::int64_t>(0, std::llround((p_.end_time - sys.time) / p_.dt));
   const std::int64_t k_series = every(p_.series_interval), k_snap = every(p_.snapshot_interval),
                      k_view = every(p_.view_interval), k_ck = every(p_.checkpoint_interval);
   if (!restart) {
@@ -456,24 +481,22 @@ int CellRun::execute() {
     progress.update(k, sys.time, sys.particles.n_local());
     if (k % p_.check_interval == 0 || k == n_end) {
       const WatchdogReport r = watchdog(scene_, p_);
-      if (!r.ok) {
-        progress.finish();
-        loop_seconds_ = loop.seconds();
-        std::cerr << "airgrain-cell: numerical instability: " << r.message
-                  << "\n  the last good checkpoint is kept in " << dir_->file("checkpoints")
-                  << "\n";
-        write_manifest("numerical instability", r.message);
-        return exit_numerical_instability;
-      }
+      if (!r.ok) return stop_unstable(r, progress, loop);
     }
     {
       TimerTable::Scope sc(timers_, t_output_);
       if (k_series && k % k_series == 0) write_series_row();
       if (k_snap && k % k_snap == 0) write_snapshot();
       if (k_view && k % k_view == 0) write_view();
-      if (k_ck && k % k_ck == 0 && k != n_end) write_checkpoint();
+      if (k_ck && k % k_ck == 0 && k != n_end) {
+        const WatchdogReport r = watchdog(scene_, p_); // never checkpoint a bad state
+        if (!r.ok) return stop_unstable(r, progress, loop);
+        write_checkpoint();
+      }
     }
     if (const int sig = pending_interrupt()) {
+      const WatchdogReport r = watchdog(scene_, p_);
+      if (!r.ok) return stop_unstable(r, progress, loop);
       progress.finish();
       loop_seconds_ = loop.seconds();
       write_checkpoint();
@@ -485,6 +508,7 @@ int CellRun::execute() {
   }
   progress.finish();
   loop_seconds_ = loop.seconds();
+  if (const WatchdogReport r = watchdog(scene_, p_); !r.ok) return stop_unstable(r, progress, loop);
   {
     TimerTable::Scope sc(timers_, t_output_);
     write_checkpoint();
@@ -494,12 +518,12 @@ int CellRun::execute() {
   write_manifest("done", "");
   if (!quiet) {
     const double wall = wall_.seconds();
-    std::fprintf(stderr,
-                 "airgrain-cell: done, %lld steps of %zu grains in %.2f s (%.3g particle-steps/s)\n",
-                 (long long)(sys.step_count - first_step_), sys.particles.n_local(), wall,
-                 loop_seconds_ > 0 ? double(sys.step_count - first_step_) *
-                                         double(sys.particles.n_local()) / loop_seconds_
-                                   : 0.0);
+    std::fprintf(
+        stderr, "airgrain-cell: done, %lld steps of %zu grains in %.2f s (%.3g particle-steps/s)\n",
+        (long long)(sys.step_count - first_step_), sys.particles.n_local(), wall,
+        loop_seconds_ > 0
+            ? double(sys.step_count - first_step_) * double(sys.particles.n_local()) / loop_seconds_
+            : 0.0);
     std::cerr << timers_.report(wall) << "results in " << out << "\n";
   }
   return exit_done;

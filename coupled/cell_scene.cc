@@ -68,8 +68,8 @@ void add_cell_grains(CellScene& sc, const CellParameters& p) {
   if (!p.import_dump.empty()) {
     const DumpFrame fr = read_dump(p.import_dump);
     for (const DumpGrain& g : fr.grains)
-      sys.particles.add(g.id, g.x, g.radius,
-                        g.density > 0 ? g.density : p.grain_material.density, g.v, g.omega);
+      sys.particles.add(g.id, g.x, g.radius, g.density > 0 ? g.density : p.grain_material.density,
+                        g.v, g.omega);
     sc.fill.n_grains = fr.grains.size();
     return;
   }
@@ -79,8 +79,8 @@ void add_cell_grains(CellScene& sc, const CellParameters& p) {
   if (p.geometry == CellGeometry::slab) {
     region.shape = FillRegion::Shape::box;
   } else {
-    region.shape = p.geometry == CellGeometry::sector ? FillRegion::Shape::sector
-                                                      : FillRegion::Shape::annulus;
+    region.shape =
+        p.geometry == CellGeometry::sector ? FillRegion::Shape::sector : FillRegion::Shape::annulus;
     region.r_inner = p.inner_radius;
     region.r_outer = p.inner_radius + p.gap;
     region.sector_angle = p.sector_angle_deg * M_PI / 180.0;
@@ -97,10 +97,12 @@ void add_cell_grains(CellScene& sc, const CellParameters& p) {
   }
 }
 
-double cell_frame_z(const CellScene& sc, double z, double t) {
+double cell_frame_z(const CellScene& sc, double z, double /*t*/) {
+  // Height above the floor: in the cell frame the floor is at rest (offset 0); with moving walls
+  // (or while they are held still for settling) its current offset is subtracted.
   const DemSystem& sys = *sc.system;
-  if (sys.settings.frame_motion.kind() != TimeFunction::Kind::none) return z;
-  return z - sc.cell_motion.value(t);
+  if (sc.floor_wall < 0) return z;
+  return z - sys.walls[sc.floor_wall].offset.z;
 }
 
 std::string CellScene::describe() const {

@@ -47,7 +47,12 @@ void write_front_view(const CellScene& sc, const CellParameters& p, double time,
     }
   }
   for (std::size_t i = 0; i < n; ++i) z[i] = cell_frame_z(sc, g.x[i].z, time);
-  const double ztop = opt.z_top > 0 ? opt.z_top : std::min(p.inner_height, 2.0 * p.fill_height);
+  // up to the highest grain (thrown grains stay in the picture), at least twice the fill height
+  double zmax = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (visible[i] && std::isfinite(z[i])) zmax = std::max(zmax, z[i] + 3 * g.radius[i]);
+  const double ztop = opt.z_top > 0 ? opt.z_top
+                                    : std::min(p.inner_height, std::max(2.0 * p.fill_height, zmax));
   const double zbot = -0.04 * ztop;
   const int W = opt.width;
   const double scale = W / (u1 - u0);
@@ -63,7 +68,8 @@ void write_front_view(const CellScene& sc, const CellParameters& p, double time,
   }
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return depth[a] < depth[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return depth[a] < depth[b]; });
   double dmin = 1e300, dmax = -1e300;
   for (std::size_t i = 0; i < n; ++i)
     if (visible[i]) {

@@ -3,7 +3,8 @@
 // force magnitude and the tangential stiffness and damping used by the history (Mindlin) spring.
 //
 // Hertz, with exactly the formulas of LIGGGHTS `pair_style gran model hertz tangential history`
-// (LIGGGHTS 3.x, normal_model_hertz.h / tangential_model_history.h; Di Renzo & Di Maio 2004; Tsuji 1992):
+// (LIGGGHTS 3.x, normal_model_hertz.h / tangential_model_history.h; Di Renzo & Di Maio 2004; Tsuji
+// 1992):
 //   S_n = 2 Y* sqrt(R* delta_n),  S_t = 8 G* sqrt(R* delta_n),
 //   k_n = (4/3) Y* sqrt(R* delta_n),  k_t = S_t,
 //   gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*),  gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*),

@@ -103,8 +103,9 @@ ContactNetwork read_contact_network(const Hdf5File& f) {
   const auto tf = has_tf ? f.read_vec3("/contacts/tangential_force") : std::vector<Vec3>();
   net.contacts.resize(a.size());
   for (std::size_t k = 0; k < a.size(); ++k)
-    net.contacts[k] = Contact{a[k], b[k], nrm[k], br[k], ov[k], fn[k], ft[k],
-                              has_tf ? tf[k] : Vec3{}, sl[k] != 0, age[k]};
+    net.contacts[k] =
+        Contact{a[k],       b[k],  nrm[k], br[k], ov[k], fn[k], ft[k], has_tf ? tf[k] : Vec3{},
+                sl[k] != 0, age[k]};
   return net;
 }
 

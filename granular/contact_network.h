@@ -14,15 +14,15 @@ class Hdf5File;
 
 struct Contact {
   std::int64_t id_i = -1;
-  std::int64_t id_j = -1;   // -1 - w for wall w
-  Vec3 normal{};            // unit, from j (or the wall) to i
-  Vec3 branch{};            // x_i - x_j (minimum image), m; for walls: r_i n
-  double overlap = 0;       // m
-  double fn = 0;            // normal force magnitude, N
-  double ft = 0;            // tangential force magnitude, N
-  Vec3 tangential_force{};  // tangential force on grain i, N (on j: minus it)
-  bool sliding = false;     // |F_t| = mu_c |F_n| at the last step
-  double age = 0;           // time in contact, s
+  std::int64_t id_j = -1;  // -1 - w for wall w
+  Vec3 normal{};           // unit, from j (or the wall) to i
+  Vec3 branch{};           // x_i - x_j (minimum image), m; for walls: r_i n
+  double overlap = 0;      // m
+  double fn = 0;           // normal force magnitude, N
+  double ft = 0;           // tangential force magnitude, N
+  Vec3 tangential_force{}; // tangential force on grain i, N (on j: minus it)
+  bool sliding = false;    // |F_t| = mu_c |F_n| at the last step
+  double age = 0;          // time in contact, s
 };
 
 struct ContactNetwork {

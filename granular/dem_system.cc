@@ -8,13 +8,19 @@
 namespace airgrain {
 
 namespace {
-const char* name_of(NormalModel m) { return m == NormalModel::hertz ? "hertz" : "linear"; }
+const char* name_of(NormalModel m) {
+  return m == NormalModel::hertz ? "hertz" : "linear";
+}
 const char* name_of(FrictionModel m) {
   switch (m) {
-  case FrictionModel::none: return "no";
-  case FrictionModel::coulomb: return "coulomb";
-  case FrictionModel::velocity_weakening: return "velocity-weakening (Eq. 1)";
-  case FrictionModel::rate_and_state: return "rate-and-state (aging law)";
+  case FrictionModel::none:
+    return "no";
+  case FrictionModel::coulomb:
+    return "coulomb";
+  case FrictionModel::velocity_weakening:
+    return "velocity-weakening (Eq. 1)";
+  case FrictionModel::rate_and_state:
+    return "rate-and-state (aging law)";
   }
   return "?";
 }
@@ -43,62 +49,62 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
       s.overlap = delta;
       return nf.fn * n;
     } else {
-    const double gamma_t = tangential_damping ? nf.gamma_t : 0.0;
-    // Mindlin spring with history: xi += v_t dt, projected on the tangent plane.
-    s.shear += dt * vtr;
-    s.shear -= dot(s.shear, n) * n;
-    const double slip = norm(vtr);
-    const double mu = friction.coefficient(slip, s.theta);
-    if constexpr (Friction::has_state) s.theta = friction.evolve_state(s.theta, slip, dt);
-    const double ft_max = mu * std::abs(nf.fn);
-    s.sliding = 0;
-    Vec3 ft;
-    if constexpr (CapTotal) {
-      // Coulomb cap on the whole tangential force:
-      //   F_t = -k_t xi - gamma_t v_t;  |F_t| > mu_c F_n: F_t *= mu_c F_n/|F_t|, xi = -F_t/k_t
-      // (the spring is left holding the capped force, so steady sliding stays at the cap; storing
-      // xi = -(F_t + gamma_t v_t)/k_t as LAMMPS does lets the next step fall below it).
-      ft = -nf.kt * s.shear - gamma_t * vtr;
-      const double ft2 = norm2(ft);
-      if (ft2 > ft_max * ft_max) {
-        ft *= ft2 > 0 ? ft_max / std::sqrt(ft2) : 0.0;
-        s.shear = (-1.0 / nf.kt) * ft;
-        s.sliding = 1;
-      }
-    } else {
-      // LIGGGHTS 3.x tangential_model_history: the spring alone is capped,
-      //   F_t = -k_t xi; |F_t| > mu_c F_n: F_t *= mu_c F_n/|F_t|, xi = -F_t/k_t;
-      //   else F_t -= gamma_t v_t (the dashpot is not capped, so at contact onset the tangential
-      //   impulse can exceed mu_c times the normal one).
-      ft = -nf.kt * s.shear;
-      const double ft2 = norm2(ft);
-      if (ft2 > ft_max * ft_max) {
-        if (ft2 > 0) {
-          ft *= ft_max / std::sqrt(ft2);
+      const double gamma_t = tangential_damping ? nf.gamma_t : 0.0;
+      // Mindlin spring with history: xi += v_t dt, projected on the tangent plane.
+      s.shear += dt * vtr;
+      s.shear -= dot(s.shear, n) * n;
+      const double slip = norm(vtr);
+      const double mu = friction.coefficient(slip, s.theta);
+      if constexpr (Friction::has_state) s.theta = friction.evolve_state(s.theta, slip, dt);
+      const double ft_max = mu * std::abs(nf.fn);
+      s.sliding = 0;
+      Vec3 ft;
+      if constexpr (CapTotal) {
+        // Coulomb cap on the whole tangential force:
+        //   F_t = -k_t xi - gamma_t v_t;  |F_t| > mu_c F_n: F_t *= mu_c F_n/|F_t|, xi = -F_t/k_t
+        // (the spring is left holding the capped force, so steady sliding stays at the cap; storing
+        // xi = -(F_t + gamma_t v_t)/k_t as LAMMPS does lets the next step fall below it).
+        ft = -nf.kt * s.shear - gamma_t * vtr;
+        const double ft2 = norm2(ft);
+        if (ft2 > ft_max * ft_max) {
+          ft *= ft2 > 0 ? ft_max / std::sqrt(ft2) : 0.0;
           s.shear = (-1.0 / nf.kt) * ft;
-        } else {
-          ft = {};
+          s.sliding = 1;
         }
-        s.sliding = 1;
       } else {
-        ft -= gamma_t * vtr;
+        // LIGGGHTS 3.x tangential_model_history: the spring alone is capped,
+        //   F_t = -k_t xi; |F_t| > mu_c F_n: F_t *= mu_c F_n/|F_t|, xi = -F_t/k_t;
+        //   else F_t -= gamma_t v_t (the dashpot is not capped, so at contact onset the tangential
+        //   impulse can exceed mu_c times the normal one).
+        ft = -nf.kt * s.shear;
+        const double ft2 = norm2(ft);
+        if (ft2 > ft_max * ft_max) {
+          if (ft2 > 0) {
+            ft *= ft_max / std::sqrt(ft2);
+            s.shear = (-1.0 / nf.kt) * ft;
+          } else {
+            ft = {};
+          }
+          s.sliding = 1;
+        } else {
+          ft -= gamma_t * vtr;
+        }
       }
-    }
-    s.age += dt;
-    s.fn = nf.fn;
-    s.ft = norm(ft);
-    s.ft_vec = ft;
-    s.overlap = delta;
-    if constexpr (Rolling) {
-      // Constant directional torque (CDT, Zhou et al. 1999): M_r = -mu_r R* F_n w_rel/|w_rel|.
-      const double w = norm(omega_rel);
-      rolling_torque = w > 1e-12 ? (-rolling_mu * r_eff * nf.fn / w) * omega_rel : Vec3{};
-    } else {
-      (void)omega_rel;
-      (void)rolling_mu;
-      (void)rolling_torque;
-    }
-    return nf.fn * n + ft;
+      s.age += dt;
+      s.fn = nf.fn;
+      s.ft = norm(ft);
+      s.ft_vec = ft;
+      s.overlap = delta;
+      if constexpr (Rolling) {
+        // Constant directional torque (CDT, Zhou et al. 1999): M_r = -mu_r R* F_n w_rel/|w_rel|.
+        const double w = norm(omega_rel);
+        rolling_torque = w > 1e-12 ? (-rolling_mu * r_eff * nf.fn / w) * omega_rel : Vec3{};
+      } else {
+        (void)omega_rel;
+        (void)rolling_mu;
+        (void)rolling_torque;
+      }
+      return nf.fn * n + ft;
     }
   }
 
@@ -197,9 +203,9 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
         const double ri = p.radius[i];
         Vec3 mr;
         const double ci = ri - 0.5 * delta; // lever arm, as LIGGGHTS fix wall/gran
-        const Vec3 fi = contact(normal, friction, st[i], nrm, delta, ri, p.mass[i],
-                                p.v[i] - wall.velocity, ci * p.omega[i], p.omega[i], dt, td, mur,
-                                mr);
+        const Vec3 fi =
+            contact(normal, friction, st[i], nrm, delta, ri, p.mass[i], p.v[i] - wall.velocity,
+                    ci * p.omega[i], p.omega[i], dt, td, mur, mr);
         p.f[i] += fi;
         total -= fi;
         if constexpr (Friction::tangential) {
@@ -222,7 +228,6 @@ template <class Normal, class Friction, bool Rolling, bool CapTotal> struct Kern
 };
 
 namespace {
-
 
 // Builds the normal-law objects for grain-grain (pp) and grain-wall (pw) contacts.
 HertzContact hertz_for(const Material& a, const Material& b, double beta, bool limit) {
@@ -252,11 +257,14 @@ template <> LinearContact make_normal<LinearContact>(const DemSettings& s, bool 
                     s.limit_normal_force);
 }
 template <class Friction> Friction make_friction(const DemSettings& s);
-template <> NoFriction make_friction<NoFriction>(const DemSettings&) { return {}; }
+template <> NoFriction make_friction<NoFriction>(const DemSettings&) {
+  return {};
+}
 template <> CoulombFriction make_friction<CoulombFriction>(const DemSettings& s) {
   return s.coulomb;
 }
-template <> VelocityWeakeningFriction make_friction<VelocityWeakeningFriction>(const DemSettings& s) {
+template <>
+VelocityWeakeningFriction make_friction<VelocityWeakeningFriction>(const DemSettings& s) {
   return s.velocity_weakening;
 }
 template <> RateStateFriction make_friction<RateStateFriction>(const DemSettings& s) {
@@ -264,24 +272,26 @@ template <> RateStateFriction make_friction<RateStateFriction>(const DemSettings
 }
 
 template <class Normal, class Friction, bool Rolling, bool CapTotal> void pair_entry(DemSystem& s) {
-  Kernels<Normal, Friction, Rolling, CapTotal>::pairs(s, make_normal<Normal>(s.settings, false, s.beta()),
-                                            make_friction<Friction>(s.settings));
+  Kernels<Normal, Friction, Rolling, CapTotal>::pairs(
+      s, make_normal<Normal>(s.settings, false, s.beta()), make_friction<Friction>(s.settings));
 }
-
 
 } // namespace
 
 // Wall kernels need the private wall-force buffer; a friend-accessible trampoline.
 template <class Normal, class Friction, bool Rolling, bool CapTotal> struct WallTrampoline {
   static void run(DemSystem& s, std::vector<Vec3>& wf) {
-    Kernels<Normal, Friction, Rolling, CapTotal>::walls(s, make_normal<Normal>(s.settings, true, s.beta()),
-                                              make_friction<Friction>(s.settings), wf);
+    Kernels<Normal, Friction, Rolling, CapTotal>::walls(
+        s, make_normal<Normal>(s.settings, true, s.beta()), make_friction<Friction>(s.settings),
+        wf);
   }
 };
 
 DemSystem::DemSystem(const DemSettings& s) : settings(s) {}
 
-void DemSystem::attach_timers(TimerTable* t) { timers_ = t; }
+void DemSystem::attach_timers(TimerTable* t) {
+  timers_ = t;
+}
 
 double DemSystem::min_radius() const {
   double r = 1e300;
@@ -293,7 +303,9 @@ double DemSystem::max_radius() const {
   for (std::size_t i = 0; i < particles.n_local(); ++i) r = std::max(r, particles.radius[i]);
   return r;
 }
-double DemSystem::cutoff() const { return 2 * max_radius() + skin_; }
+double DemSystem::cutoff() const {
+  return 2 * max_radius() + skin_;
+}
 
 Vec3 DemSystem::effective_gravity(double t) const {
   if (!settings.gravity_on) return {};
@@ -307,16 +319,14 @@ std::string DemSystem::describe_models() const {
   os << name_of(settings.normal_model) << " normal contact, tangential history ("
      << (settings.tangential_cap == TangentialCap::total ? "total force capped"
                                                          : "LIGGGHTS spring cap")
-     << "), "
-     << name_of(settings.friction_model) << " friction";
+     << "), " << name_of(settings.friction_model) << " friction";
   if (settings.rolling_resistance) os << ", rolling resistance (constant torque)";
   return os.str();
 }
 
 namespace {
 template <class N, class F, bool Rolling>
-void pick_cap(bool cap_total, DemSystem::ForceFn& pf,
-              void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
+void pick_cap(bool cap_total, DemSystem::ForceFn& pf, void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
   if (cap_total) {
     pf = &pair_entry<N, F, Rolling, true>;
     wf = &WallTrampoline<N, F, Rolling, true>::run;
@@ -328,8 +338,10 @@ void pick_cap(bool cap_total, DemSystem::ForceFn& pf,
 template <class N, class F>
 void pick(bool rolling, bool cap_total, DemSystem::ForceFn& pf,
           void (*&wf)(DemSystem&, std::vector<Vec3>&)) {
-  if (rolling) pick_cap<N, F, true>(cap_total, pf, wf);
-  else pick_cap<N, F, false>(cap_total, pf, wf);
+  if (rolling)
+    pick_cap<N, F, true>(cap_total, pf, wf);
+  else
+    pick_cap<N, F, false>(cap_total, pf, wf);
 }
 } // namespace
 
@@ -436,7 +448,9 @@ void DemSystem::build_list(std::vector<NeighborList::Record> recs) {
   wraps_.clear();
 }
 
-void DemSystem::rebuild_neighbors() { rebuild(); }
+void DemSystem::rebuild_neighbors() {
+  rebuild();
+}
 
 void DemSystem::initial_integrate() {
   // Velocity Verlet, first half (as LIGGGHTS fix nve/sphere):
@@ -520,7 +534,8 @@ double DemSystem::kinetic_energy() const {
 double DemSystem::rotational_energy() const {
   double e = 0;
   for (std::size_t i = 0; i < particles.n_local(); ++i)
-    if (particles.inv_inertia[i] > 0) e += 0.5 * norm2(particles.omega[i]) / particles.inv_inertia[i];
+    if (particles.inv_inertia[i] > 0)
+      e += 0.5 * norm2(particles.omega[i]) / particles.inv_inertia[i];
   return e;
 }
 double DemSystem::gravitational_energy(double z_ref) const {

@@ -13,8 +13,8 @@
 #include "granular/material.h"
 #include "granular/neighbor_list.h"
 #include "granular/particles.h"
-#include "granular/restitution.h"
 #include "granular/periodic.h"
+#include "granular/restitution.h"
 #include "granular/walls.h"
 
 namespace airgrain {
@@ -36,7 +36,7 @@ struct DemSettings {
   FrictionModel friction_model = FrictionModel::velocity_weakening;
   Material grain_material = Material::glass_beads();
   Material wall_material = Material::glass_beads();
-  double linear_kn = 1e4;     // N/m, linear spring-dashpot grain-grain
+  double linear_kn = 1e4;      // N/m, linear spring-dashpot grain-grain
   double linear_kn_wall = 1e4; // N/m, grain-wall
   double kt_over_kn = 2.0 / 7.0;
   bool limit_normal_force = true;
@@ -51,7 +51,7 @@ struct DemSettings {
   double new_contact_theta = 1e-3; // s, rate-and-state state of a fresh contact (= Dc/V0 default)
   bool rolling_resistance = false;
   double rolling_friction = 0.0; // mu_r, constant-torque model: |M_r| = mu_r R* F_n
-  double skin = 0; // m; 0: 0.3 * smallest diameter
+  double skin = 0;               // m; 0: 0.3 * smallest diameter
 };
 
 // Instantaneous diagnostics, updated every step at negligible cost.
@@ -89,11 +89,12 @@ public:
   void run(std::int64_t n) {
     for (std::int64_t k = 0; k < n; ++k) step();
   }
-  // Forces a neighbour rebuild at the current state (used at checkpoints for bit-identical restart).
+  // Forces a neighbour rebuild at the current state (used at checkpoints for bit-identical
+  // restart).
   void rebuild_neighbors();
 
   Vec3 effective_gravity(double t) const;
-  double kinetic_energy() const;    // translational
+  double kinetic_energy() const; // translational
   double rotational_energy() const;
   double gravitational_energy(double z_ref = 0) const; // with the constant g only
   Vec3 momentum() const;
@@ -138,7 +139,6 @@ private:
   TimerTable* timers_ = nullptr;
   int t_neighbor_ = -1, t_pairs_ = -1, t_walls_ = -1, t_integrate_ = -1, t_gravity_ = -1,
       t_periodic_ = -1;
-
 };
 
 } // namespace airgrain

@@ -87,8 +87,8 @@ DumpFrame read_dump(const std::string& path, bool last) {
   return frame;
 }
 
-void write_dump(const std::string& path, const Particles& p, std::int64_t timestep,
-                const Vec3& lo, const Vec3& hi, const std::string& boundary) {
+void write_dump(const std::string& path, const Particles& p, std::int64_t timestep, const Vec3& lo,
+                const Vec3& hi, const std::string& boundary) {
   FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write '" + path + "'");
   std::fprintf(f, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS %s\n",
@@ -97,8 +97,8 @@ void write_dump(const std::string& path, const Particles& p, std::int64_t timest
   std::fprintf(f, "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n");
   for (std::size_t i = 0; i < p.n_local(); ++i)
     std::fprintf(f, "%lld 1 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                 static_cast<long long>(p.id[i]), p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x,
-                 p.v[i].y, p.v[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z, p.radius[i]);
+                 static_cast<long long>(p.id[i]), p.x[i].x, p.x[i].y, p.x[i].z, p.v[i].x, p.v[i].y,
+                 p.v[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z, p.radius[i]);
   std::fclose(f);
 }
 

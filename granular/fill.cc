@@ -9,9 +9,12 @@ namespace airgrain {
 
 double GrainSizes::max_diameter() const {
   switch (kind) {
-  case SizeDistribution::monodisperse: return diameter;
-  case SizeDistribution::uniform: return diameter + spread;
-  case SizeDistribution::gaussian: return diameter + 2 * spread;
+  case SizeDistribution::monodisperse:
+    return diameter;
+  case SizeDistribution::uniform:
+    return diameter + spread;
+  case SizeDistribution::gaussian:
+    return diameter + 2 * spread;
   }
   return diameter;
 }
@@ -19,7 +22,8 @@ double GrainSizes::max_diameter() const {
 double GrainSizes::mean_volume() const {
   const double c = M_PI / 6.0;
   switch (kind) {
-  case SizeDistribution::monodisperse: return c * diameter * diameter * diameter;
+  case SizeDistribution::monodisperse:
+    return c * diameter * diameter * diameter;
   case SizeDistribution::uniform: {
     const double a = diameter - spread, b = diameter + spread;
     return c * (std::pow(b, 4) - std::pow(a, 4)) / (4 * (b - a));
@@ -42,8 +46,9 @@ bool FillRegion::contains(const Vec3& x, double r) const {
   if (shape == Shape::sector) {
     const double phi = std::atan2(x.y, x.x);
     if (phi < 0 || phi >= sector_angle) return false;
-    // keep clear of the periodic planes only by half a gap: images close the packing
-    if (rho * std::sin(phi) < 0.5 * g || rho * std::sin(sector_angle - phi) < 0.5 * g) return false;
+    // a full radius from each periodic plane, so that grains facing each other across the seam
+    // do not overlap
+    if (rho * std::sin(phi) < g || rho * std::sin(sector_angle - phi) < g) return false;
   }
   return true;
 }
@@ -51,8 +56,10 @@ bool FillRegion::contains(const Vec3& x, double r) const {
 double FillRegion::volume() const {
   const double h = hi.z - lo.z;
   switch (shape) {
-  case Shape::box: return (hi.x - lo.x) * (hi.y - lo.y) * h;
-  case Shape::annulus: return M_PI * (r_outer * r_outer - r_inner * r_inner) * h;
+  case Shape::box:
+    return (hi.x - lo.x) * (hi.y - lo.y) * h;
+  case Shape::annulus:
+    return M_PI * (r_outer * r_outer - r_inner * r_inner) * h;
   case Shape::sector:
     return 0.5 * sector_angle * (r_outer * r_outer - r_inner * r_inner) * h;
   }
@@ -76,11 +83,15 @@ FillResult fill_region(DemSystem& sys, const FillRegion& region, const GrainSize
   double s = std::cbrt(std::sqrt(2.0) * v_mean / frac_for_spacing);
   s = std::max(s, d_max * (1 + region.wall_gap));
   const double a = s * std::sqrt(2.0); // cubic cell edge
-  const Vec3 basis[4] = {{0, 0, 0}, {0.5 * a, 0.5 * a, 0}, {0.5 * a, 0, 0.5 * a}, {0, 0.5 * a, 0.5 * a}};
+  const Vec3 basis[4] = {
+      {0, 0, 0}, {0.5 * a, 0.5 * a, 0}, {0.5 * a, 0, 0.5 * a}, {0, 0.5 * a, 0.5 * a}};
   // Horizontal extent of the lattice.
   double x0, x1, y0, y1;
   if (region.shape == FillRegion::Shape::box) {
-    x0 = region.lo.x; x1 = region.hi.x; y0 = region.lo.y; y1 = region.hi.y;
+    x0 = region.lo.x;
+    x1 = region.hi.x;
+    y0 = region.lo.y;
+    y1 = region.hi.y;
   } else {
     x0 = y0 = -region.r_outer;
     x1 = y1 = region.r_outer;
@@ -91,7 +102,8 @@ FillResult fill_region(DemSystem& sys, const FillRegion& region, const GrainSize
   std::vector<double> radii(n_target);
   for (double& r : radii) {
     double d = sizes.diameter;
-    if (sizes.kind == SizeDistribution::uniform) d = sizes.diameter + sizes.spread * uni(rng);
+    if (sizes.kind == SizeDistribution::uniform)
+      d = sizes.diameter + sizes.spread * uni(rng);
     else if (sizes.kind == SizeDistribution::gaussian) {
       do d = gauss(rng);
       while (std::abs(d - sizes.diameter) > 2 * sizes.spread);

@@ -23,10 +23,10 @@ struct GrainSizes {
 
 struct FillRegion {
   enum class Shape { box, annulus, sector } shape = Shape::box;
-  Vec3 lo{}, hi{};                     // box (z range used by all shapes)
-  double r_inner = 0, r_outer = 0;     // annulus / sector about the z axis
-  double sector_angle = 2 * M_PI;      // sector: polar angle in [0, angle)
-  double wall_gap = 0.02;              // clearance from region boundaries, in grain diameters
+  Vec3 lo{}, hi{};                 // box (z range used by all shapes)
+  double r_inner = 0, r_outer = 0; // annulus / sector about the z axis
+  double sector_angle = 2 * M_PI;  // sector: polar angle in [0, angle)
+  double wall_gap = 0.02;          // clearance from region boundaries, in grain diameters
   bool contains(const Vec3& x, double r) const;
   double volume() const;
 };
@@ -34,8 +34,8 @@ struct FillRegion {
 struct FillResult {
   std::size_t n_grains = 0;
   double lattice_spacing = 0;
-  double fill_height = 0;     // top of the filled column (m), may exceed region hi.z
-  double solid_fraction = 0;  // of the grains inserted in the region volume up to fill_height
+  double fill_height = 0;    // top of the filled column (m), may exceed region hi.z
+  double solid_fraction = 0; // of the grains inserted in the region volume up to fill_height
 };
 
 // Adds grains (ids from first_id) to `sys`. `target_count` > 0 fixes the number instead of the

@@ -6,10 +6,10 @@
 namespace airgrain {
 
 struct Material {
-  double density = 2500.0;        // kg/m^3 (Table I prints 2.5 kg/m^3: a unit slip)
-  double youngs_modulus = 63e9;   // Pa (Table I)
-  double poisson_ratio = 0.22;    // soda-lime glass (not in the paper)
-  double restitution = 0.9;       // normal coefficient of restitution (not in the paper)
+  double density = 2500.0;      // kg/m^3 (Table I prints 2.5 kg/m^3: a unit slip)
+  double youngs_modulus = 63e9; // Pa (Table I)
+  double poisson_ratio = 0.22;  // soda-lime glass (not in the paper)
+  double restitution = 0.9;     // normal coefficient of restitution (not in the paper)
 
   double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
 

@@ -160,9 +160,8 @@ void NeighborList::build(const Particles& p, const PeriodicBoundaries& pbc, doub
     const std::size_t b = first[i], e = new_partner.size();
     std::vector<std::size_t> idx(e - b);
     for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = b + k;
-    std::sort(idx.begin(), idx.end(), [&](std::size_t u, std::size_t w) {
-      return new_partner[u] < new_partner[w];
-    });
+    std::sort(idx.begin(), idx.end(),
+              [&](std::size_t u, std::size_t w) { return new_partner[u] < new_partner[w]; });
     std::vector<std::uint32_t> tp(idx.size());
     std::vector<ContactState> ts(idx.size());
     for (std::size_t k = 0; k < idx.size(); ++k) {

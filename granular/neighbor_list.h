@@ -1,7 +1,8 @@
 #pragma once
-// Half Verlet neighbour list built with linked cells (cell edge >= 2 r_max + skin), in CSR form, with
-// the contact history of each listed pair. Rebuilt when a grain moved more than skin/2 since the
-// last build; the history of touching pairs is carried across rebuilds by the ids of the two grains.
+// Half Verlet neighbour list built with linked cells (cell edge >= 2 r_max + skin), in CSR form,
+// with the contact history of each listed pair. Rebuilt when a grain moved more than skin/2 since
+// the last build; the history of touching pairs is carried across rebuilds by the ids of the two
+// grains.
 #include <cstdint>
 #include <vector>
 

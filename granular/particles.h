@@ -22,8 +22,8 @@ public:
 
   // Adds an owned grain of solid sphere mass and inertia (2/5 m r^2); returns its local index.
   // Only valid while no ghosts exist.
-  std::size_t add(std::int64_t id, const Vec3& x, double radius, double density,
-                  const Vec3& v = {}, const Vec3& omega = {});
+  std::size_t add(std::int64_t id, const Vec3& x, double radius, double density, const Vec3& v = {},
+                  const Vec3& omega = {});
   // A grain whose rotation is locked (for block-like sliding tests): inverse inertia 0.
   void lock_rotation(std::size_t i) { inv_inertia[i] = 0.0; }
 

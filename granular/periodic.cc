@@ -43,8 +43,10 @@ void PeriodicBoundaries::wrap(Particles& p, std::vector<std::int8_t>& wraps) con
     if (rotational) {
       const double phi = std::atan2(p.x[i].y, p.x[i].x);
       int m = 0;
-      if (phi < 0) m = 1;
-      else if (phi >= sector_angle) m = -1;
+      if (phi < 0)
+        m = 1;
+      else if (phi >= sector_angle)
+        m = -1;
       if (m != 0) {
         p.x[i] = rotate(p.x[i], m);
         p.v[i] = rotate(p.v[i], m);
@@ -73,8 +75,8 @@ void PeriodicBoundaries::make_ghosts(Particles& p, double cutoff) const {
         int t[3] = {s[0], s[1], s[2]};
         t[d] += dir;
         const std::int32_t code = encode(t[0], t[1], t[2], m);
-        p.add_ghost(owner, code, apply_position(code, p.x[owner]),
-                    apply_vector(code, p.v[owner]), apply_vector(code, p.omega[owner]));
+        p.add_ghost(owner, code, apply_position(code, p.x[owner]), apply_vector(code, p.v[owner]),
+                    apply_vector(code, p.omega[owner]));
       }
     }
   }

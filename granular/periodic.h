@@ -33,7 +33,7 @@ public:
   static int rotation_count(std::int32_t c) { return (c / 27) % 3 - 1; }
 
   Vec3 apply_position(std::int32_t code, const Vec3& x) const;
-  Vec3 apply_vector(std::int32_t code, const Vec3& v) const;     // velocities, forces
+  Vec3 apply_vector(std::int32_t code, const Vec3& v) const; // velocities, forces
   Vec3 inverse_vector(std::int32_t code, const Vec3& v) const;
   Vec3 rotate(const Vec3& v, int m) const; // by m Theta about z
 

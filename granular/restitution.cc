@@ -52,13 +52,16 @@ double collision_restitution(NormalModel model, double beta, bool limit_force) {
 
 double beta_for_restitution(NormalModel model, double e, bool limit_force,
                             RestitutionMapping mapping) {
-  if (mapping == RestitutionMapping::liggghts || e >= 1.0) return restitution_beta(std::min(e, 1.0));
+  if (mapping == RestitutionMapping::liggghts || e >= 1.0)
+    return restitution_beta(std::min(e, 1.0));
   // With the force limit e(beta) keeps falling past beta = -1 (overdamped, still rebounding).
   double lo = limit_force ? -50.0 : -0.999999, hi = 0.0; // e(lo) ~ 1e-5, e(hi) = 1
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (collision_restitution(model, mid, limit_force) > e) hi = mid;
-    else lo = mid;
+    if (collision_restitution(model, mid, limit_force) > e)
+      hi = mid;
+    else
+      lo = mid;
     if (hi - lo < 1e-12) break;
   }
   return 0.5 * (lo + hi);

@@ -13,7 +13,7 @@ namespace airgrain {
 
 struct TimeStepLimits {
   double rayleigh_time = 0;
-  double contact_time = 0;      // Hertz (or linear) duration of a collision at the impact speed
+  double contact_time = 0; // Hertz (or linear) duration of a collision at the impact speed
   double impact_speed = 0;
   double rayleigh_fraction = 0.2;
   double steps_per_contact = 15;

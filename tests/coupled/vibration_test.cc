@@ -72,9 +72,10 @@ TEST(ShakenPlate, InelasticGrainTakesOffAtOneOverGamma) {
     const double phase = std::fmod(2 * M_PI * freq * f.takeoff, 2 * M_PI);
     const double expect = std::asin(1.0 / gamma);
     // The grain leaves when the contact spring is unloaded: the linear contact (t_c = 1e-5 s,
-    // e = 0.3; the restitution does not matter before the first flight) follows its static overlap m g_eff / k_n with a lag ~ t_c / pi, and the step is
-    // 1e-6 s: together < 1e-3 rad at 30 Hz, 0.005 rad allowed. (A Hertz contact softens to zero
-    // stiffness as it unloads and lags ~ 0.03 rad for these soft beads.)
+    // e = 0.3; the restitution does not matter before the first flight) follows its static overlap
+    // m g_eff / k_n with a lag ~ t_c / pi, and the step is 1e-6 s: together < 1e-3 rad at 30 Hz,
+    // 0.005 rad allowed. (A Hertz contact softens to zero stiffness as it unloads and lags ~ 0.03
+    // rad for these soft beads.)
     EXPECT_NEAR(phase, expect, 5e-3) << "Gamma = " << gamma;
     airgrain::testing::report_measured("takeoff phase w t0 at Gamma=" + std::to_string(gamma) +
                                            " (rad)",
@@ -164,10 +165,10 @@ TEST(CellFrame, AgreesWithMovingWalls) {
   };
   const double g1 = gap(1e-6), g2 = gap(5e-7);
   const double d = 330e-6;
-  EXPECT_LT(g1, 1e-2 * d) << g1;  // within 1 % of a diameter at the default step
+  EXPECT_LT(g1, 1e-2 * d) << g1; // within 1 % of a diameter at the default step
   EXPECT_LT(g2, 1e-2 * d) << g2;
-  airgrain::testing::report_measured("cell frame vs moving walls: max |dz| / d, dt = 1e-6 s", g1 / d,
-                                     0, 1e-2, "same motion in two frames");
-  airgrain::testing::report_measured("cell frame vs moving walls: max |dz| / d, dt = 5e-7 s", g2 / d,
-                                     0, 1e-2, "same motion in two frames");
+  airgrain::testing::report_measured("cell frame vs moving walls: max |dz| / d, dt = 1e-6 s",
+                                     g1 / d, 0, 1e-2, "same motion in two frames");
+  airgrain::testing::report_measured("cell frame vs moving walls: max |dz| / d, dt = 5e-7 s",
+                                     g2 / d, 0, 1e-2, "same motion in two frames");
 }

@@ -26,7 +26,8 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string log = fs::temp_directory_path() / ("airgrain_cli_" + std::to_string(::getpid()) + ".log");
+  const std::string log =
+      fs::temp_directory_path() / ("airgrain_cli_" + std::to_string(::getpid()) + ".log");
   const std::string cmd = exe + " " + args + " --quiet > " + log + " 2>&1";
   const int st = std::system(cmd.c_str());
   std::ifstream in(log);
@@ -37,7 +38,8 @@ Result run(const std::string& args) {
 }
 
 std::string scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("airgrain_e2e_" + std::to_string(::getpid())) / name;
+  const fs::path p =
+      fs::temp_directory_path() / ("airgrain_e2e_" + std::to_string(::getpid())) / name;
   fs::remove_all(p);
   fs::create_directories(p.parent_path());
   return p;
@@ -56,7 +58,8 @@ void expect_bad_input(const std::string& args, const std::vector<std::string>& w
                       const std::string& out) {
   const Result r = run(args + " --output " + out);
   EXPECT_EQ(r.code, 2) << r.output;
-  for (const auto& w : words) EXPECT_NE(r.output.find(w), std::string::npos) << w << "\n" << r.output;
+  for (const auto& w : words)
+    EXPECT_NE(r.output.find(w), std::string::npos) << w << "\n" << r.output;
   EXPECT_FALSE(fs::exists(out)) << "bad input must not create " << out;
 }
 
@@ -135,9 +138,11 @@ TEST(CellCli, RestartIsBitIdentical) {
 
 TEST(CellCli, SigtermWritesCheckpointAndRestartFinishes) {
   const std::string out = scratch("signal");
-  const std::string cmd = "timeout --preserve-status -s TERM 2 " + exe + " " + tiny +
-                          " --quiet --set \"Time/end time=10\" --set \"Output/checkpoint interval=0\" "
-                          "--output " + out + " > /dev/null 2>&1";
+  const std::string cmd =
+      "timeout --preserve-status -s TERM 2 " + exe + " " + tiny +
+      " --quiet --set \"Time/end time=10\" --set \"Output/checkpoint interval=0\" "
+      "--output " +
+      out + " > /dev/null 2>&1";
   const int st = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 143);
@@ -155,8 +160,11 @@ TEST(CellCli, SigtermWritesCheckpointAndRestartFinishes) {
 TEST(CellCli, WatchdogStopsAnUnstableRun) {
   // dt 20x the limit, insisted on: the bed blows up, the watchdog names grain and step, exit 3
   const std::string out = scratch("unstable");
-  const Result r = run(tiny + " --set \"Time/time step=2.5e-5\" --set \"Time/accept unsafe time step=true\""
-                              " --set \"Time/settle time=0\" --set \"Time/end time=0.05\" --output " + out);
+  const Result r =
+      run(tiny +
+          " --set \"Time/time step=2.5e-5\" --set \"Time/accept unsafe time step=true\""
+          " --set \"Time/settle time=0\" --set \"Time/end time=0.05\" --output " +
+          out);
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("grain"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("step"), std::string::npos) << r.output;
@@ -164,8 +172,11 @@ TEST(CellCli, WatchdogStopsAnUnstableRun) {
 
 TEST(CellCli, GammaElevenStaysFiniteAndLosesNoGrain) {
   const std::string out = scratch("gamma11");
-  const Result r = run(tiny + " --set Vibration/Gamma=11 --set \"Time/end time=0.25\""
-                              " --set \"Output/view interval=0\" --set \"Output/snapshot interval=0\" --output " + out);
+  const Result r =
+      run(tiny +
+          " --set Vibration/Gamma=11 --set \"Time/end time=0.25\""
+          " --set \"Output/view interval=0\" --set \"Output/snapshot interval=0\" --output " +
+          out);
   // 10 periods at 40.1 Hz; the watchdog checks finiteness, speed, overlap and lost grains
   EXPECT_EQ(r.code, 0) << r.output;
   std::ifstream j(out + "/run.json");

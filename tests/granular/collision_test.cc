@@ -30,12 +30,11 @@ Collision collide(NormalModel model, double e, double v, double dt_fraction, boo
   sys.particles.add(0, {-r - 1e-6, 0, 0}, r, 2500, {0.5 * v, 0, 0});
   sys.particles.add(1, {r + 1e-6, 0, 0}, r, 2500, {-0.5 * v, 0, 0});
   const double m = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
-  const double tc = model == NormalModel::hertz
-                        ? hertz_contact_time(0.5 * m, 0.5 * r,
-                                             effective_youngs_modulus(s.grain_material,
-                                                                      s.grain_material),
-                                             v)
-                        : linear_contact_time(s.linear_kn, 0.5 * m, e) * 1.5;
+  const double tc =
+      model == NormalModel::hertz
+          ? hertz_contact_time(0.5 * m, 0.5 * r,
+                               effective_youngs_modulus(s.grain_material, s.grain_material), v)
+          : linear_contact_time(s.linear_kn, 0.5 * m, e) * 1.5;
   sys.settings.dt = tc * dt_fraction;
   sys.setup();
   double t_in = -1, t_out = -1;
@@ -59,10 +58,9 @@ TEST(BinaryCollision, HertzRestitutionEqualsSetValue) {
       // limit switches inside a step, both O(dt/t_c) = 0.25 % relative, times the damping
       // strength (-beta up to 1.3 at e = 0.1): 0.5 % of e, 1.5 % at e = 0.1.
       EXPECT_NEAR(c.restitution, e, (e < 0.2 ? 0.015 : 0.005) * e) << "e = " << e << ", v = " << v;
-      airgrain::testing::report_measured("hertz restitution (set e=" + std::to_string(e) +
-                                             ", v=" + std::to_string(v) + " m/s)",
-                                         c.restitution, e, (e < 0.2 ? 0.015 : 0.005) * e,
-                                         "set value");
+      airgrain::testing::report_measured(
+          "hertz restitution (set e=" + std::to_string(e) + ", v=" + std::to_string(v) + " m/s)",
+          c.restitution, e, (e < 0.2 ? 0.015 : 0.005) * e, "set value");
     }
   }
 }
@@ -102,15 +100,14 @@ TEST(BinaryCollision, HertzContactDurationMatchesJohnson) {
     const Collision c = collide(NormalModel::hertz, 0.999, v, 1.0 / 500);
     DemSettings s;
     const double r = 165e-6, m = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
-    const double tc =
-        hertz_contact_time(0.5 * m, 0.5 * r, effective_youngs_modulus(s.grain_material,
-                                                                      s.grain_material), v);
+    const double tc = hertz_contact_time(
+        0.5 * m, 0.5 * r, effective_youngs_modulus(s.grain_material, s.grain_material), v);
     // 2.87 is Johnson's rounded coefficient of the elastic integral (2.9432 * (5/16)^(2/5)...);
     // with e = 0.999 the damping lengthens the contact by < 0.1 %; dt = t_c/500 quantises it by
     // 0.2 %: 1 % covers both.
     EXPECT_NEAR(c.duration / tc, 1.0, 0.01) << "v = " << v;
-    airgrain::testing::report_measured("hertz contact duration / Johnson 2.87(...)^(1/5), v=" +
-                                           std::to_string(v) + " m/s",
-                                       c.duration / tc, 1.0, 0.01, "Johnson 1985 Eq. 11.24");
+    airgrain::testing::report_measured(
+        "hertz contact duration / Johnson 2.87(...)^(1/5), v=" + std::to_string(v) + " m/s",
+        c.duration / tc, 1.0, 0.01, "Johnson 1985 Eq. 11.24");
   }
 }

@@ -14,7 +14,8 @@ namespace {
 // Elastic potential energy of the Hertz contacts: U = (8/15) Y* sqrt(R*) delta^(5/2).
 double hertz_energy(const DemSystem& sys) {
   const Particles& p = sys.particles;
-  const double y = effective_youngs_modulus(sys.settings.grain_material, sys.settings.grain_material);
+  const double y =
+      effective_youngs_modulus(sys.settings.grain_material, sys.settings.grain_material);
   double u = 0;
   for (std::size_t i = 0; i < p.n_local(); ++i)
     for (std::uint32_t k = sys.neighbors.first[i]; k < sys.neighbors.first[i + 1]; ++k) {
@@ -66,12 +67,12 @@ TEST(ElasticGas, EnergyAndMomentumConserved) {
   // averaged over the few grains in contact at once; with the Hertz force's non-smooth onset
   // adding O(dt/t_c)^(5/2) per collision. 1e-3 relative over 1e5 steps bounds both.
   EXPECT_LT(worst, 1e-3);
-  airgrain::testing::report_measured("elastic gas: max relative energy error over 1e5 steps",
-                                     worst, 0, 1e-3, "velocity Verlet error bound");
+  airgrain::testing::report_measured("elastic gas: max relative energy error over 1e5 steps", worst,
+                                     0, 1e-3, "velocity Verlet error bound");
   // Pair forces are equal and opposite and ghost forces fold back exactly: momentum to round-off.
   const double pscale = 1000 * sys.particles.mass[0] * 0.5;
   EXPECT_LT(norm(p1 - p0) / pscale, 1e-12);
-  airgrain::testing::report_measured("elastic gas: momentum change / |p| scale", norm(p1 - p0) / pscale,
-                                     0, 1e-12, "conservation law");
+  airgrain::testing::report_measured("elastic gas: momentum change / |p| scale",
+                                     norm(p1 - p0) / pscale, 0, 1e-12, "conservation law");
   EXPECT_GT(sys.neighbors.builds, 10); // the gas really moved through rebuilds and images
 }

@@ -11,8 +11,8 @@ using namespace airgrain;
 
 TEST(VelocityWeakening, Eq1Limits) {
   const VelocityWeakeningFriction f{0.6, 0.47, 10.0};
-  EXPECT_DOUBLE_EQ(f.coefficient(0.0, 0), 0.6);                // mu_s at zero slip
-  EXPECT_NEAR(f.coefficient(100.0, 0), 0.47, 1e-12);           // mu_d at high slip (e^-1000)
+  EXPECT_DOUBLE_EQ(f.coefficient(0.0, 0), 0.6);                 // mu_s at zero slip
+  EXPECT_NEAR(f.coefficient(100.0, 0), 0.47, 1e-12);            // mu_d at high slip (e^-1000)
   EXPECT_NEAR(f.coefficient(0.1, 0), 0.47 + 0.13 / M_E, 1e-15); // decay: V = 1/C gives 1/e
   // monotone decreasing
   double prev = 1;
@@ -37,8 +37,8 @@ TEST(RateAndState, StaticStrengthGrowsWithLogHoldTime) {
     // theta = Dc/V0 + t_hold: slope -> b once t_hold >> Dc/V0 = 1 ms: within 10 % from 10 ms on
     EXPECT_NEAR(slope, f.b, 0.1 * f.b) << "hold " << holds[k];
     if (k + 1 == holds.size())
-      airgrain::testing::report_measured("rate-and-state d mu / d ln t_hold", slope, f.b,
-                                         0.1 * f.b, "Dieterich aging law");
+      airgrain::testing::report_measured("rate-and-state d mu / d ln t_hold", slope, f.b, 0.1 * f.b,
+                                         "Dieterich aging law");
   }
 }
 

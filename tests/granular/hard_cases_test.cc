@@ -1,5 +1,6 @@
 // Hard cases: initial overlaps of 10 % of the diameter relax without an explosion (no grain gains
-// more speed than the stored elastic energy allows), and a fill reaches its target without overlaps.
+// more speed than the stored elastic energy allows), and a fill reaches its target without
+// overlaps.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -44,8 +45,8 @@ TEST(HardCases, TenPercentOverlapsRelaxWithoutExplosion) {
   const double v_bound = std::sqrt(2 * 6 * u_contact / m);
   EXPECT_LT(vmax, v_bound);
   EXPECT_LT(sys.diagnostics.max_overlap_ratio, 0.02); // relaxed: no lasting deep overlaps
-  airgrain::testing::report_measured("10% initial overlap: max grain speed / energy bound", vmax / v_bound,
-                                     0, 1, "energy conservation");
+  airgrain::testing::report_measured("10% initial overlap: max grain speed / energy bound",
+                                     vmax / v_bound, 0, 1, "energy conservation");
 }
 
 TEST(Fill, ReachesTargetWithoutOverlaps) {
@@ -71,8 +72,15 @@ TEST(Fill, ReachesTargetWithoutOverlaps) {
     column.hi.z = res.fill_height + 1e-3; // the top is free; walls and floor are tested
     for (std::size_t i = 0; i < p.n_local(); ++i) {
       ASSERT_TRUE(column.contains(p.x[i], p.radius[i] * 0.999)) << i;
-      for (std::size_t j = i + 1; j < p.n_local(); ++j)
+      for (std::size_t j = i + 1; j < p.n_local(); ++j) {
         ASSERT_GE(norm(p.x[i] - p.x[j]), p.radius[i] + p.radius[j]) << i << " " << j;
+        // nor across the periodic seam of the sector (images rotated by +- the sector angle)
+        for (double a : {region.sector_angle, -region.sector_angle}) {
+          const Vec3 img{std::cos(a) * p.x[j].x - std::sin(a) * p.x[j].y,
+                         std::sin(a) * p.x[j].x + std::cos(a) * p.x[j].y, p.x[j].z};
+          ASSERT_GE(norm(p.x[i] - img), p.radius[i] + p.radius[j]) << "seam " << i << " " << j;
+        }
+      }
     }
   }
 }
@@ -101,7 +109,8 @@ TEST(DumpIo, RoundTripIsExact) {
 TEST(TimeStep, RayleighAndHertzTimesOfGlassBeads) {
   // t_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766) for r = 165 um glass: G = 63e9 / 2.44
   const Material g = Material::glass_beads();
-  const double expect_tr = M_PI * 165e-6 * std::sqrt(2500 / (63e9 / 2.44)) / (0.1631 * 0.22 + 0.8766);
+  const double expect_tr =
+      M_PI * 165e-6 * std::sqrt(2500 / (63e9 / 2.44)) / (0.1631 * 0.22 + 0.8766);
   EXPECT_NEAR(rayleigh_time(165e-6, g), expect_tr, 1e-12 * expect_tr);
   EXPECT_NEAR(rayleigh_time(165e-6, g), 1.774e-7, 1e-9); // hand value, DESIGN 3.3 check
   DemSettings s;
