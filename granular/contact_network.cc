@@ -5,6 +5,25 @@
 
 namespace airgrain {
 
+namespace {
+// A contact record from its history state and geometry.
+Contact make_contact(std::int64_t id_i, std::int64_t id_j, const Vec3& normal, const Vec3& branch,
+                     const ContactState& s) {
+  Contact c;
+  c.id_i = id_i;
+  c.id_j = id_j;
+  c.normal = normal;
+  c.branch = branch;
+  c.overlap = s.overlap;
+  c.fn = s.fn;
+  c.ft = s.ft;
+  c.tangential_force = s.ft_vec;
+  c.sliding = s.sliding != 0;
+  c.age = s.age;
+  return c;
+}
+} // namespace
+
 ContactNetwork contact_network(const DemSystem& sys, bool include_walls) {
   ContactNetwork net;
   net.time = sys.time;
@@ -17,18 +36,8 @@ ContactNetwork contact_network(const DemSystem& sys, bool include_walls) {
       if (!s.touching()) continue;
       const std::uint32_t j = nl.partner[k];
       const std::size_t oj = j < n ? j : std::size_t(p.ghost_owner[j - n]);
-      Contact c;
-      c.id_i = p.id[i];
-      c.id_j = p.id[oj];
-      c.branch = p.x[i] - p.x[j];
-      c.normal = c.branch / norm(c.branch);
-      c.overlap = s.overlap;
-      c.fn = s.fn;
-      c.ft = s.ft;
-      c.tangential_force = s.ft_vec;
-      c.sliding = s.sliding != 0;
-      c.age = s.age;
-      net.contacts.push_back(c);
+      const Vec3 branch = p.x[i] - p.x[j];
+      net.contacts.push_back(make_contact(p.id[i], p.id[oj], branch / norm(branch), branch, s));
     }
   if (include_walls) {
     for (std::size_t w = 0; w < sys.walls.size(); ++w)
@@ -38,18 +47,8 @@ ContactNetwork contact_network(const DemSystem& sys, bool include_walls) {
         double delta;
         Vec3 nrm;
         if (!sys.walls[w].touches(p.x[i], p.radius[i], delta, nrm)) continue;
-        Contact c;
-        c.id_i = p.id[i];
-        c.id_j = -1 - std::int64_t(w);
-        c.normal = nrm;
-        c.branch = (p.radius[i] - 0.5 * delta) * nrm;
-        c.overlap = s.overlap;
-        c.fn = s.fn;
-        c.ft = s.ft;
-        c.tangential_force = s.ft_vec;
-        c.sliding = s.sliding != 0;
-        c.age = s.age;
-        net.contacts.push_back(c);
+        net.contacts.push_back(
+            make_contact(p.id[i], -1 - std::int64_t(w), nrm, (p.radius[i] - 0.5 * delta) * nrm, s));
       }
   }
   return net;

@@ -4,13 +4,48 @@
 #include "granular/contact_network.h"
 #include "granular/dem_system.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace airgrain {
 
 namespace {
 template <class T> std::vector<T> local(const std::vector<T>& a, std::size_t n) {
   return std::vector<T>(a.begin(), a.begin() + n);
+}
+
+// Contact histories under `group`: shear (N x 3), numbers (age, theta, fn, ft, overlap), sliding.
+void write_states(Hdf5File& f, const std::string& group, const std::vector<ContactState>& st) {
+  std::vector<Vec3> shear(st.size());
+  std::vector<double> num(st.size() * 5);
+  std::vector<std::int32_t> sliding(st.size());
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    shear[k] = st[k].shear;
+    const double v[5] = {st[k].age, st[k].theta, st[k].fn, st[k].ft, st[k].overlap};
+    std::copy(v, v + 5, num.begin() + 5 * k);
+    sliding[k] = st[k].sliding;
+  }
+  f.write(group + "/shear", shear);
+  f.write(group + "/numbers", num);
+  f.write(group + "/sliding", sliding);
+}
+
+std::vector<ContactState> read_states(const Hdf5File& f, const std::string& group) {
+  const auto shear = f.read_vec3(group + "/shear");
+  const auto num = f.read_doubles(group + "/numbers");
+  const auto sliding = f.read_int32(group + "/sliding");
+  std::vector<ContactState> st(shear.size());
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    st[k].shear = shear[k];
+    st[k].age = num[5 * k];
+    st[k].theta = num[5 * k + 1];
+    st[k].fn = num[5 * k + 2];
+    st[k].ft = num[5 * k + 3];
+    st[k].overlap = num[5 * k + 4];
+    st[k].sliding = sliding[k];
+  }
+  return st;
 }
 } // namespace
 
@@ -38,42 +73,16 @@ void write_checkpoint_state(Hdf5File& f, const DemSystem& sys) {
   f.write("/inv_inertia", local(p.inv_inertia, n));
   const auto recs = sys.contact_records();
   std::vector<std::int64_t> lo(recs.size()), hi(recs.size());
-  std::vector<Vec3> shear(recs.size());
-  std::vector<double> num(recs.size() * 5);
-  std::vector<std::int32_t> sliding(recs.size());
+  std::vector<ContactState> states(recs.size());
   for (std::size_t k = 0; k < recs.size(); ++k) {
     lo[k] = recs[k].id_lo;
     hi[k] = recs[k].id_hi;
-    const ContactState& s = recs[k].state;
-    shear[k] = s.shear;
-    num[5 * k] = s.age;
-    num[5 * k + 1] = s.theta;
-    num[5 * k + 2] = s.fn;
-    num[5 * k + 3] = s.ft;
-    num[5 * k + 4] = s.overlap;
-    sliding[k] = s.sliding;
+    states[k] = recs[k].state;
   }
   f.write("/history/id_lo", lo);
   f.write("/history/id_hi", hi);
-  f.write("/history/shear", shear);
-  f.write("/history/numbers", num);
-  f.write("/history/sliding", sliding);
-  std::vector<Vec3> wshear(sys.wall_state.size());
-  std::vector<double> wnum(sys.wall_state.size() * 5);
-  std::vector<std::int32_t> wsl(sys.wall_state.size());
-  for (std::size_t k = 0; k < sys.wall_state.size(); ++k) {
-    const ContactState& s = sys.wall_state[k];
-    wshear[k] = s.shear;
-    wnum[5 * k] = s.age;
-    wnum[5 * k + 1] = s.theta;
-    wnum[5 * k + 2] = s.fn;
-    wnum[5 * k + 3] = s.ft;
-    wnum[5 * k + 4] = s.overlap;
-    wsl[k] = s.sliding;
-  }
-  f.write("/walls/shear", wshear);
-  f.write("/walls/numbers", wnum);
-  f.write("/walls/sliding", wsl);
+  write_states(f, "/history", states);
+  write_states(f, "/walls", sys.wall_state);
   f.write_attribute("n_walls", std::int64_t(sys.walls.size()));
 }
 
@@ -102,40 +111,16 @@ void read_checkpoint_state(const Hdf5File& f, DemSystem& sys) {
   sys.step_count = f.read_attribute_int64("step");
   const auto lo = f.read_int64("/history/id_lo");
   const auto hi = f.read_int64("/history/id_hi");
-  const auto shear = f.read_vec3("/history/shear");
-  const auto num = f.read_doubles("/history/numbers");
-  const auto sl = f.read_int32("/history/sliding");
+  const auto states = read_states(f, "/history");
   std::vector<NeighborList::Record> recs(lo.size());
-  for (std::size_t k = 0; k < lo.size(); ++k) {
-    ContactState s;
-    s.shear = shear[k];
-    s.age = num[5 * k];
-    s.theta = num[5 * k + 1];
-    s.fn = num[5 * k + 2];
-    s.ft = num[5 * k + 3];
-    s.overlap = num[5 * k + 4];
-    s.sliding = sl[k];
-    recs[k] = NeighborList::Record{lo[k], hi[k], s};
-  }
+  for (std::size_t k = 0; k < lo.size(); ++k)
+    recs[k] = NeighborList::Record{lo[k], hi[k], states[k]};
   sys.set_contact_records(std::move(recs));
   const auto n_walls = f.read_attribute_int64("n_walls");
   if (std::size_t(n_walls) != sys.walls.size())
     throw std::runtime_error("checkpoint has " + std::to_string(n_walls) + " walls, scene has " +
                              std::to_string(sys.walls.size()));
-  const auto wshear = f.read_vec3("/walls/shear");
-  const auto wnum = f.read_doubles("/walls/numbers");
-  const auto wsl = f.read_int32("/walls/sliding");
-  sys.wall_state.resize(wshear.size());
-  for (std::size_t k = 0; k < wshear.size(); ++k) {
-    ContactState& s = sys.wall_state[k];
-    s.shear = wshear[k];
-    s.age = wnum[5 * k];
-    s.theta = wnum[5 * k + 1];
-    s.fn = wnum[5 * k + 2];
-    s.ft = wnum[5 * k + 3];
-    s.overlap = wnum[5 * k + 4];
-    s.sliding = wsl[k];
-  }
+  sys.wall_state = read_states(f, "/walls");
 }
 
 } // namespace airgrain

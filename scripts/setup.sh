@@ -25,6 +25,8 @@ launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+  # hits across clones in other folders (CI builds a fresh clone elsewhere)
+  export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 fi
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
