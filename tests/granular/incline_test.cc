@@ -80,3 +80,34 @@ TEST(Incline, SphereSlidesWhenFrictionIsShort) {
   airgrain::testing::report_measured("sphere sliding at 30 deg, mu 0.1: a / g(sin-mu cos)",
                                      a / expect, 1, 1e-3, "Coulomb sliding");
 }
+
+TEST(RollingResistance, RollingSphereDeceleratesAtFiveSeventhsMuRG) {
+  // Constant-torque rolling resistance M_r = mu_r R* F_n (R* = r on a wall): a sphere rolling
+  // without slip on a level floor decelerates at a = (5/7) mu_r g (torque balance with rolling).
+  DemSettings s;
+  s.friction_model = FrictionModel::coulomb;
+  s.coulomb.mu = 0.5;
+  s.rolling_resistance = true;
+  s.rolling_friction = 0.02;
+  s.grain_material.youngs_modulus = 5e7;
+  s.grain_material.restitution = 0.5;
+  s.dt = 2e-7;
+  DemSystem sys(s);
+  const double r = 165e-6, g = 9.81, m = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
+  const double y = effective_youngs_modulus(s.grain_material, s.wall_material);
+  const double delta = std::pow(m * g / (4.0 / 3.0 * y * std::sqrt(r)), 2.0 / 3.0);
+  const double v0 = 0.05;
+  sys.particles.add(0, {0, 0, r - delta}, r, 2500, {v0, 0, 0}, {0, v0 / r, 0});
+  sys.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}));
+  sys.setup();
+  sys.run(5000);
+  const double va = sys.particles.v[0].x, ta = sys.time;
+  sys.run(20000);
+  const double a = (sys.particles.v[0].x - va) / (sys.time - ta);
+  const double expect = -5.0 / 7.0 * s.rolling_friction * g;
+  // Exact for the constant-torque model while rolling; the lever arm r - delta/2 of the friction
+  // force (delta/r ~ 1e-4 here) and the sticking spring's creep: 1 %.
+  EXPECT_NEAR(a, expect, 0.01 * std::abs(expect));
+  airgrain::testing::report_measured("rolling resistance: a / (-(5/7) mu_r g)", a / expect, 1, 0.01,
+                                     "constant-torque model");
+}
