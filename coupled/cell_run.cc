@@ -286,27 +286,20 @@ void CellRun::write_manifest(const std::string& status, const std::string& messa
   j.value("particle_steps_per_second",
           loop_seconds_ > 0 ? steps * double(sys.particles.n_local()) / loop_seconds_ : 0.0);
   j.value("models", sys.describe_models());
-  j.begin_array("effects");
-  for (const auto& e : timers_.entries())
-    if (e.kind == TimerTable::Kind::effect && e.calls > 0) {
-      j.begin_object();
-      j.value("name", e.name);
-      j.value("detail", e.description);
-      j.value("seconds", e.seconds);
-      j.value("share_of_wall_time", wall > 0 ? e.seconds / wall : 0.0);
-      j.end_object();
-    }
-  j.end_array();
-  j.begin_array("phases");
-  for (const auto& e : timers_.entries())
-    if (e.kind == TimerTable::Kind::phase && e.calls > 0) {
-      j.begin_object();
-      j.value("name", e.name);
-      j.value("seconds", e.seconds);
-      j.value("share_of_wall_time", wall > 0 ? e.seconds / wall : 0.0);
-      j.end_object();
-    }
-  j.end_array();
+  // active effects and phases with their share of wall time (entries never timed are left out)
+  for (const auto kind : {TimerTable::Kind::effect, TimerTable::Kind::phase}) {
+    j.begin_array(kind == TimerTable::Kind::effect ? "effects" : "phases");
+    for (const auto& e : timers_.entries())
+      if (e.kind == kind && e.calls > 0) {
+        j.begin_object();
+        j.value("name", e.name);
+        if (kind == TimerTable::Kind::effect) j.value("detail", e.description);
+        j.value("seconds", e.seconds);
+        j.value("share_of_wall_time", wall > 0 ? e.seconds / wall : 0.0);
+        j.end_object();
+      }
+    j.end_array();
+  }
   j.begin_object("figures");
   j.value("Gamma", p_.gamma_value());
   j.value("frequency_hz", p_.angular_frequency() / (2 * M_PI));
