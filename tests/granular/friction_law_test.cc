@@ -5,6 +5,7 @@
 
 #include "granular/dem_system.h"
 #include "granular/friction_laws.h"
+#include "tests/granular/static_overlap.h"
 #include "tests/measured.h"
 
 using namespace airgrain;
@@ -74,8 +75,7 @@ TEST(VelocityWeakening, SlidingBlockDeceleratesAtMuOfV) {
   s.dt = 2e-7;
   DemSystem sys(s);
   const double r = 165e-6, g = 9.81, m = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
-  const double y = effective_youngs_modulus(s.grain_material, s.wall_material);
-  const double delta = std::pow(m * g / (4.0 / 3.0 * y * std::sqrt(r)), 2.0 / 3.0);
+  const double delta = airgrain::testing::static_wall_overlap(s, r, m * g);
   sys.particles.add(0, {0, 0, r - delta}, r, 2500, {0.2, 0, 0});
   sys.particles.lock_rotation(0);
   sys.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}));

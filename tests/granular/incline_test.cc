@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "granular/dem_system.h"
+#include "tests/granular/static_overlap.h"
 #include "tests/measured.h"
 
 using namespace airgrain;
@@ -23,8 +24,7 @@ double acceleration(double theta_deg, double mu, bool lock_rotation, double& sli
   const double r = 165e-6;
   // start at the static Hertz overlap, (4/3) Y* sqrt(r) delta^(3/2) = m g cos(theta), at rest
   const double m = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
-  const double y = effective_youngs_modulus(s.grain_material, s.wall_material);
-  const double delta = std::pow(m * g * std::cos(th) / (4.0 / 3.0 * y * std::sqrt(r)), 2.0 / 3.0);
+  const double delta = airgrain::testing::static_wall_overlap(s, r, m * g * std::cos(th));
   sys.particles.add(0, {0, 0, r - delta}, r, 2500);
   if (lock_rotation) sys.particles.lock_rotation(0);
   sys.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}));
@@ -94,8 +94,7 @@ TEST(RollingResistance, RollingSphereDeceleratesAtFiveSeventhsMuRG) {
   s.dt = 2e-7;
   DemSystem sys(s);
   const double r = 165e-6, g = 9.81, m = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
-  const double y = effective_youngs_modulus(s.grain_material, s.wall_material);
-  const double delta = std::pow(m * g / (4.0 / 3.0 * y * std::sqrt(r)), 2.0 / 3.0);
+  const double delta = airgrain::testing::static_wall_overlap(s, r, m * g);
   const double v0 = 0.05;
   sys.particles.add(0, {0, 0, r - delta}, r, 2500, {v0, 0, 0}, {0, v0 / r, 0});
   sys.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}));
