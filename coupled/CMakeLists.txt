@@ -1,6 +1,7 @@
 # coupled: airgrain-cell, the coarse model of the vibrated cell (dry DEM for now; the LES air
 # comes with the air-coupling issue).
 add_library(airgrain_cell STATIC
+  air_checkpoint.cc
   air_coupling.cc
   air_output.cc
   air_parameters.cc

@@ -125,6 +125,17 @@ void AirCoupling::initialize(DemSystem& dem) {
   initialized_ = true;
 }
 
+void AirCoupling::resume(DemSystem& dem, const AirSolverState& state,
+                         const AirCouplingTotals& totals) {
+  if (dem.fluid.force.size() != dem.particles.n_local())
+    throw std::invalid_argument("air coupling: the checkpoint holds no fluid load of the grains");
+  build_stencils(dem.particles);
+  compute_air_fraction(dem.particles); // phi at the grains; the grid fields come from the state
+  air_.set_state(state);
+  totals_ = totals;
+  initialized_ = true;
+}
+
 void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
   const Particles& p = dem.particles;
   const std::size_t n = p.n_local();

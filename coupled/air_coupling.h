@@ -45,6 +45,9 @@ public:
 
   // Sizes the DEM's fluid load, computes phi from the grains and the first loads.
   void initialize(DemSystem& dem);
+  // Restart instead of initialize(): the air's past steps and the totals from a checkpoint
+  // (coupled/air_checkpoint.h); the DEM's fluid load is the one its checkpoint restored.
+  void resume(DemSystem& dem, const AirSolverState& state, const AirCouplingTotals& totals);
   // One air step of length dt_air = K dt_DEM; the caller then runs K DEM steps.
   AirStepInfo step(DemSystem& dem, double dt_air);
 

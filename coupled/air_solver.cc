@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 
 namespace airgrain {
 
@@ -417,6 +418,41 @@ Vec3 AirSolver::momentum() const {
     for (std::size_t f = 0; f < u.c[c].size(); ++f)
       m[c] += props_.density * phi_face.c[c][f] * u.c[c][f] * V;
   return m;
+}
+
+AirSolverState AirSolver::state() const {
+  AirSolverState s;
+  s.u = u;
+  s.u_old = u_old_;
+  s.phi_face = phi_face;
+  s.last_drag = last_drag_;
+  s.p = p;
+  s.phi_cell = phi_cell;
+  s.phi_cell_now = phi_cell_now_;
+  s.phi_cell_old = phi_cell_old_;
+  s.dt = dt_;
+  s.steps = steps_;
+  return s;
+}
+
+void AirSolver::set_state(const AirSolverState& s) {
+  const std::size_t nc = grid_.n_cells();
+  bool ok = s.p.size() == nc && s.phi_cell.size() == nc && s.phi_cell_now.size() == nc &&
+            s.phi_cell_old.size() == nc;
+  for (int c = 0; c < 3; ++c)
+    ok = ok && s.u.c[c].size() == grid_.n_faces(c) && s.u_old.c[c].size() == grid_.n_faces(c) &&
+         s.phi_face.c[c].size() == grid_.n_faces(c) && s.last_drag.c[c].size() == grid_.n_faces(c);
+  if (!ok) throw std::invalid_argument("AirSolver::set_state: state sized for another grid");
+  u = s.u;
+  u_old_ = s.u_old;
+  phi_face = s.phi_face;
+  last_drag_ = s.last_drag;
+  p = s.p;
+  phi_cell = s.phi_cell;
+  phi_cell_now_ = s.phi_cell_now;
+  phi_cell_old_ = s.phi_cell_old;
+  dt_ = s.dt;
+  steps_ = s.steps;
 }
 
 } // namespace airgrain

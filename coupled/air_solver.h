@@ -40,6 +40,15 @@ struct AirStepInfo {
   double max_divergence_residual = 0; // max |div(phi u) + dphi/dt| after the step, 1/s
 };
 
+// Everything a step takes from the past steps besides the coupling input: what a checkpoint stores
+// so that a restarted run continues bit for bit (coupled/air_checkpoint.h).
+struct AirSolverState {
+  FaceFields u, u_old, phi_face, last_drag;
+  std::vector<double> p, phi_cell, phi_cell_now, phi_cell_old;
+  double dt = 0;
+  int steps = 0;
+};
+
 class AirSolver {
 public:
   AirSolver(const AirGrid& grid, const AirProperties& props);
@@ -82,6 +91,9 @@ public:
   const FaceFields& last_drag() const { return last_drag_; }
   int steps() const { return steps_; }
   PressurePoisson& pressure_solver() { return poisson_; }
+  // Restart: the state of the past steps; set_state checks the sizes against the grid.
+  AirSolverState state() const;
+  void set_state(const AirSolverState& s);
 
 private:
   double ghost_value(const FaceFields& f, int c, int i, int j, int k) const;

@@ -12,6 +12,7 @@
 #include "core/timers.h"
 #include "core/version.h"
 #include "core/xdmf.h"
+#include "coupled/air_checkpoint.h"
 #include "coupled/air_coupling.h"
 #include "coupled/air_output.h"
 #include "coupled/cell_parameters.h"
@@ -30,6 +31,8 @@
 #include <filesystem>
 #include <iostream>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -111,6 +114,32 @@ std::string latest_checkpoint(const std::string& dir) {
   return best;
 }
 
+// The snapshot files `prefix`*.h5 of a run directory written up to the checkpoint time t_ck, as
+// (time, file name) in order; later ones (beyond the checkpoint a restart continues from) are
+// removed.
+std::vector<std::pair<double, std::string>>
+snapshots_up_to(const std::string& dir, const std::string& prefix, double t_ck) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".h5" && name.rfind(prefix, 0) == 0) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  std::vector<std::pair<double, std::string>> kept;
+  for (const auto& name : names) {
+    double t;
+    {
+      Hdf5File f(dir + "/" + name, Hdf5File::Mode::read);
+      t = f.read_attribute_double("time");
+    }
+    if (t <= t_ck * (1 + 1e-12) + 1e-300)
+      kept.emplace_back(t, name);
+    else
+      fs::remove(dir + "/" + name);
+  }
+  return kept;
+}
+
 class CellRun {
 public:
   CellRun(const CommandLine& cl) : cl_(cl) {}
@@ -122,6 +151,7 @@ private:
   void write_snapshot();
   void write_view();
   void write_checkpoint();
+  void restore_air_snapshots(double t_checkpoint);
   void write_manifest(const std::string& status, const std::string& message);
   double bed_top() const;
   int stop_unstable(const WatchdogReport& r, ProgressDisplay& progress, const Stopwatch& loop);
@@ -277,6 +307,7 @@ void CellRun::write_checkpoint() {
   {
     Hdf5File f(path + ".tmp", Hdf5File::Mode::create);
     write_checkpoint_state(f, sys);
+    if (air_) write_air_checkpoint(f, *air_);
     f.flush();
   }
   commit_file_atomically(path + ".tmp", path);
@@ -290,6 +321,12 @@ void CellRun::write_checkpoint() {
   for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove(all[k]);
   // Same neighbour list in a continued and a restarted run (bit-identical restart).
   sys.rebuild_neighbors();
+}
+
+// A restart keeps the air fields written up to the checkpoint and removes later ones.
+void CellRun::restore_air_snapshots(double t_ck) {
+  for (const auto& [t, name] : snapshots_up_to(dir_->file("snapshots"), "air_", t_ck))
+    air_snapshots_.push_back({t, "snapshots/" + name});
 }
 
 void CellRun::write_manifest(const std::string& status, const std::string& message) {
@@ -369,10 +406,6 @@ int CellRun::execute() {
   RunDirectory::check_usable(out, policy);
   std::string checkpoint;
   if (restart) {
-    if (p_.has_effect("air"))
-      throw InputError("command line", "--restart", out,
-                       "a run without the effect air (the air state is not checkpointed in this "
-                       "version)");
     checkpoint = latest_checkpoint(out + "/checkpoints");
     if (checkpoint.empty())
       throw InputError("command line", "--restart", out, "a run directory with checkpoints/");
@@ -421,17 +454,9 @@ int CellRun::execute() {
     sys.setup(/*keep_forces=*/true);
     // snapshots up to the checkpoint stay, later ones go
     const double t_ck = sys.time;
-    std::vector<std::string> snaps;
-    for (const auto& e : fs::directory_iterator(dir_->file("snapshots")))
-      if (e.path().extension() == ".h5") snaps.push_back(e.path().filename());
-    std::sort(snaps.begin(), snaps.end());
-    for (const auto& s : snaps) {
-      Hdf5File f(dir_->file("snapshots/" + s), Hdf5File::Mode::read);
-      const double t = f.read_attribute_double("time");
-      if (t <= t_ck * (1 + 1e-12) + 1e-300)
-        snapshots_.push_back({t, "snapshots/" + s, std::size_t(f.read_int64("/id").size())});
-      else
-        fs::remove(dir_->file("snapshots/" + s));
+    for (const auto& [t, name] : snapshots_up_to(dir_->file("snapshots"), "particles_", t_ck)) {
+      Hdf5File f(dir_->file("snapshots/" + name), Hdf5File::Mode::read);
+      snapshots_.push_back({t, "snapshots/" + name, std::size_t(f.read_int64("/id").size())});
     }
   } else {
     // Settling under gravity, vibration held still.
@@ -485,7 +510,13 @@ int CellRun::execute() {
     air_ = std::make_unique<AirCoupling>(p_.air.slab_grid(p_, p_.source_file), p_.air.properties,
                                          p_.air.coupling);
     air_->attach_timers(&timers_);
-    air_->initialize(sys);
+    if (restart) {
+      Hdf5File f(checkpoint, Hdf5File::Mode::read);
+      read_air_checkpoint(f, checkpoint, sys, *air_);
+      restore_air_snapshots(sys.time);
+    } else {
+      air_->initialize(sys);
+    }
     if (!quiet) {
       const AirGrid& g = air_->air().grid();
       std::cerr << "  air: " << g.n[0] << " x " << g.n[1] << " x " << g.n[2]
@@ -529,8 +560,9 @@ int CellRun::execute() {
   Stopwatch loop;
   const int air_interval = air_ ? p_.air.coupling.interval : 0;
   while (sys.step_count < n_end) {
-    if (air_ && (sys.step_count - first_step_) % air_interval == 0)
-      air_->step(sys, air_interval * p_.dt);
+    // the air steps at fixed step numbers (counted from the start of the vibration), so that a
+    // restarted run steps it where the continued one does
+    if (air_ && sys.step_count % air_interval == 0) air_->step(sys, air_interval * p_.dt);
     sys.step();
     const std::int64_t k = sys.step_count;
     progress.update(k, sys.time, sys.particles.n_local());

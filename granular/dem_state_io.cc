@@ -94,6 +94,14 @@ void write_checkpoint_state(Hdf5File& f, const DemSystem& sys) {
   f.write("/walls/id", wid);
   write_states(f, "/walls", wst);
   f.write_attribute("n_walls", std::int64_t(sys.walls.size()));
+  // the load of a coupled fluid solver, held between its steps (granular/fluid_load.h)
+  if (sys.fluid.active()) {
+    f.write("/fluid/force", local(sys.fluid.force, n));
+    f.write("/fluid/torque", local(sys.fluid.torque, n));
+    f.write("/fluid/drag_k", local(sys.fluid.drag_k, n));
+    f.write("/fluid/u_fluid", local(sys.fluid.u_fluid, n));
+    f.write("/fluid/drag_impulse", local(sys.fluid.drag_impulse, n));
+  }
 }
 
 void read_checkpoint_state(const Hdf5File& f, DemSystem& sys) {
@@ -143,6 +151,19 @@ void read_checkpoint_state(const Hdf5File& f, DemSystem& sys) {
     wall_recs[k] = DemSystem::WallRecord{std::uint32_t(wall[k]), wid[k], wst[k]};
   }
   sys.set_wall_records(std::move(wall_recs));
+  sys.fluid.clear();
+  if (f.has("/fluid") && f.has("/fluid/force")) {
+    FluidLoad& fl = sys.fluid;
+    fl.force = f.read_vec3("/fluid/force");
+    fl.torque = f.read_vec3("/fluid/torque");
+    fl.drag_k = f.read_doubles("/fluid/drag_k");
+    fl.u_fluid = f.read_vec3("/fluid/u_fluid");
+    fl.drag_impulse = f.read_vec3("/fluid/drag_impulse");
+    const std::size_t n = id.size();
+    if (fl.force.size() != n || fl.torque.size() != n || fl.drag_k.size() != n ||
+        fl.u_fluid.size() != n || fl.drag_impulse.size() != n)
+      throw std::runtime_error("checkpoint: /fluid datasets differ in length from /id");
+  }
 }
 
 } // namespace airgrain

@@ -136,6 +136,61 @@ TEST(CellCli, RestartIsBitIdentical) {
   }
 }
 
+// The same with the air (issue #4): the checkpoint holds the air's past steps and the grains'
+// fluid load; the air steps every 7 DEM steps, so the checkpoint (every 2000 steps) falls inside
+// an air interval and the restarted run must resume the interval where it was.
+TEST(CellCli, RestartWithAirIsBitIdentical) {
+  const std::string air = "subsection Air\n  set cell size = 0.0007\n  set coupling interval = 7\n"
+                          "  set smagorinsky constant = 0.17\nend\nsubsection Effects\n  set "
+                          "enabled = gravity, vibration, grain contacts, walls, friction, air\nend";
+  const std::string prm = write_case("air_restart", air);
+  const std::string a = scratch("air_straight"), b = scratch("air_restarted");
+  ASSERT_EQ(run(prm + " --set \"Time/end time=0.004\" --output " + a).code, 0);
+  ASSERT_EQ(run(prm + " --set \"Time/end time=0.002\" --output " + b).code, 0);
+  const Result r = run("--restart " + b + " --set \"Time/end time=0.004\"");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto pa = final_positions(a), pb = final_positions(b);
+  ASSERT_EQ(pa.size(), pb.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < pa.size(); ++k) differ += pa[k] != pb[k];
+  EXPECT_EQ(differ, 0u) << "restart with air must continue the same trajectory bit for bit";
+  auto air_state = [](const std::string& dir) {
+    Hdf5File f(dir + "/checkpoints/checkpoint_000000004000.h5", Hdf5File::Mode::read);
+    std::vector<double> v = f.read_doubles("/air/pressure");
+    for (const char* c : {"u0", "u1", "u2"}) {
+      const auto u = f.read_doubles(std::string("/air/velocity/") + c);
+      v.insert(v.end(), u.begin(), u.end());
+    }
+    return v;
+  };
+  const auto aa = air_state(a), ab = air_state(b);
+  ASSERT_EQ(aa.size(), ab.size());
+  ASSERT_GT(aa.size(), 0u);
+  differ = 0;
+  for (std::size_t k = 0; k < aa.size(); ++k) differ += aa[k] != ab[k];
+  EXPECT_EQ(differ, 0u) << "the air pressure and velocity must continue bit for bit";
+  // the air fields written after the checkpoint are replaced, the ParaView index lists each once
+  std::ifstream x(b + "/air.xdmf");
+  std::stringstream xs;
+  xs << x.rdbuf();
+  std::size_t n_files = 0;
+  for (std::size_t pos = 0; (pos = xs.str().find("air_00000", pos)) != std::string::npos; ++pos)
+    ++n_files;
+  std::ifstream xa(a + "/air.xdmf");
+  std::stringstream xas;
+  xas << xa.rdbuf();
+  EXPECT_EQ(xs.str(), xas.str()) << "air.xdmf of the restarted run differs (" << n_files << ")";
+  // a checkpoint of a dry run cannot be continued with air (exit 2, names the file and /air)
+  const std::string dry = scratch("dry_for_air");
+  ASSERT_EQ(run(tiny + " --set \"Time/end time=0.002\" --output " + dry).code, 0);
+  const Result bad = run("--restart " + dry +
+                         " --set \"Effects/enabled=gravity, vibration, "
+                         "grain contacts, walls, friction, air\" --set \"Time/end time=0.004\"");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("/air"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("checkpoint_"), std::string::npos) << bad.output;
+}
+
 TEST(CellCli, SigtermWritesCheckpointAndRestartFinishes) {
   const std::string out = scratch("signal");
   const std::string cmd =
