@@ -7,11 +7,12 @@ add_library(airgrain_cell STATIC
   air_parameters.cc
   air_pressure_poisson.cc
   air_solver.cc
+  bed_voids.cc
   cell_parameters.cc
   cell_run.cc
   cell_scene.cc
   front_view.cc)
-target_link_libraries(airgrain_cell PUBLIC airgrain_granular)
+target_link_libraries(airgrain_cell PUBLIC airgrain_granular airgrain_analysis)
 
 add_executable(airgrain-cell main.cc)
 target_link_libraries(airgrain-cell PRIVATE airgrain_cell)

@@ -155,6 +155,10 @@ void CellParameters::declare(ParameterHandler& prm) {
                     "Checkpoints every ... s (0: only at the end)");
   prm.declare_entry("view width", "1000", Patterns::Integer(64, 8192),
                     "Width of the PNG views [pixels]");
+  prm.declare_entry("void pixels per diameter", "6", Patterns::Double(0, 64),
+                    "Resolution of the front view rendered at every series.csv row to measure "
+                    "the voids of the bed (paper Sec. IV A 2: void area S and S* = S/(H0 C)) "
+                    "[pixels per grain diameter, at least 4]; 0: no void columns");
   prm.leave_subsection();
 
   prm.enter_subsection("Watchdog");
@@ -270,6 +274,7 @@ void CellParameters::parse(ParameterHandler& prm) {
   view_interval = prm.get_double("view interval");
   checkpoint_interval = prm.get_double("checkpoint interval");
   view_width = prm.get_integer("view width");
+  void_pixels_per_diameter = prm.get_double("void pixels per diameter");
   prm.leave_subsection();
 
   prm.enter_subsection("Watchdog");
@@ -288,6 +293,9 @@ void CellParameters::parse(ParameterHandler& prm) {
     std::snprintf(b, sizeof b, "%g", v);
     return std::string(b);
   };
+  if (void_pixels_per_diameter > 0 && void_pixels_per_diameter < 4)
+    throw InputError(f, "Output/void pixels per diameter", num(void_pixels_per_diameter),
+                     "0 (off) or at least 4 pixels per diameter (the image pipeline needs them)");
   if (fill_height > outer_height)
     throw InputError(f, "Cell/fill height", num(fill_height),
                      "at most the outer cylinder height (Cell/outer height = " + num(outer_height) +

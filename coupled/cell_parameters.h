@@ -67,6 +67,7 @@ struct CellParameters {
   double view_interval = 0.02;
   double checkpoint_interval = 0.05;
   int view_width = 1000;
+  double void_pixels_per_diameter = 6; // 0: no void columns in series.csv
   // Watchdog
   double max_speed = 20.0;
   double max_overlap = 0.1;

@@ -15,6 +15,7 @@
 #include "coupled/air_checkpoint.h"
 #include "coupled/air_coupling.h"
 #include "coupled/air_output.h"
+#include "coupled/bed_voids.h"
 #include "coupled/cell_parameters.h"
 #include "coupled/cell_scene.h"
 #include "coupled/front_view.h"
@@ -167,7 +168,7 @@ private:
   double min_floor_pressure_ = 0;
   std::vector<XdmfSnapshot> snapshots_;
   TimerTable timers_;
-  int t_output_ = -1, t_settle_ = -1;
+  int t_output_ = -1, t_settle_ = -1, t_voids_ = -1;
   Stopwatch wall_;
   double loop_seconds_ = 0;
   std::string started_;
@@ -180,6 +181,7 @@ private:
   long n_rows_ = 0, n_airborne_rows_ = 0;
   double max_overlap_seen_ = 0;
   double weight_ = 0;
+  double sum_void_area_ = 0, max_void_area_ = 0; // S* of the series rows
 };
 
 void CellRun::parse_input() {
@@ -239,6 +241,15 @@ void CellRun::write_series_row() {
       for (double u : air_->air().u.c[c]) umax = std::max(umax, std::abs(u));
     row.push_back(pf);
     row.push_back(umax);
+  }
+  if (p_.void_pixels_per_diameter > 0) {
+    TimerTable::Scope sc(timers_, t_voids_);
+    const BedVoids v = measure_bed_voids(scene_, p_, sys.time, p_.void_pixels_per_diameter);
+    row.push_back(v.void_area);
+    row.push_back(v.normalized_void_area);
+    row.push_back(double(v.voids));
+    sum_void_area_ += v.normalized_void_area;
+    max_void_area_ = std::max(max_void_area_, v.normalized_void_area);
   }
   series_->row(row);
   sum_com_ += com;
@@ -384,6 +395,10 @@ void CellRun::write_manifest(const std::string& status, const std::string& messa
   j.value("max_overlap_ratio", max_overlap_seen_);
   j.value("neighbour_builds", (long long)sys.neighbors.builds);
   if (air_) j.value("min_gap_pressure", min_floor_pressure_);
+  if (p_.void_pixels_per_diameter > 0) {
+    j.value("mean_normalized_void_area", n_rows_ ? sum_void_area_ / n_rows_ : 0.0);
+    j.value("max_normalized_void_area", max_void_area_);
+  }
   j.end_object();
   j.raw("parameters", parameters_as_json(prm_));
   j.end_object();
@@ -450,6 +465,10 @@ int CellRun::execute() {
   sys.attach_timers(&timers_);
   t_output_ = timers_.add("output", TimerTable::Kind::phase);
   t_settle_ = timers_.add("settling", TimerTable::Kind::phase);
+  if (p_.void_pixels_per_diameter > 0)
+    t_voids_ = timers_.add("void analysis", TimerTable::Kind::phase,
+                           "front view rendered and analysed for voids at every series row "
+                           "(part of output)");
   if (restart) {
     sys.setup(/*keep_forces=*/true);
     // snapshots up to the checkpoint stay, later ones go
@@ -537,6 +556,11 @@ int CellRun::execute() {
   if (air_) {
     columns.push_back("gap_pressure"); // Pa, gauge, mean of the lowest air cell layer
     columns.push_back("max_air_speed");
+  }
+  if (p_.void_pixels_per_diameter > 0) {
+    columns.push_back("void_area");            // m^2, S of the front view (Sec. IV A 2)
+    columns.push_back("normalized_void_area"); // S* = S/(H0 C)
+    columns.push_back("voids");                // number of voids
   }
   series_ = std::make_unique<SeriesCsv>(dir_->file("series.csv"), columns, restart, sys.time);
   timers_.reset_times();

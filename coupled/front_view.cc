@@ -8,8 +8,8 @@
 
 namespace airgrain {
 
-void write_front_view(const CellScene& sc, const CellParameters& p, double time,
-                      const FrontViewOptions& opt, const std::string& png_path) {
+Image render_front_view(const CellScene& sc, const CellParameters& p, double time,
+                        const FrontViewOptions& opt, FrontViewFrame* frame) {
   const DemSystem& sys = *sc.system;
   const Particles& g = sys.particles;
   const std::size_t n = g.n_local();
@@ -51,18 +51,19 @@ void write_front_view(const CellScene& sc, const CellParameters& p, double time,
   double zmax = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (visible[i] && std::isfinite(z[i])) zmax = std::max(zmax, z[i] + 3 * g.radius[i]);
-  const double ztop = opt.z_top > 0 ? opt.z_top
-                                    : std::min(p.inner_height, std::max(2.0 * p.fill_height, zmax));
+  const double ztop =
+      opt.z_top > 0 ? opt.z_top : std::min(p.inner_height, std::max(2.0 * p.fill_height, zmax));
   const double zbot = -0.04 * ztop;
   const int W = opt.width;
   const double scale = W / (u1 - u0);
   const int H = std::max(32, int(std::ceil((ztop - zbot) * scale)));
+  if (frame) *frame = FrontViewFrame{1.0 / scale, u1 - u0, ztop - H / scale};
   Image img(W, H, Rgb{18, 18, 24});
   auto px = [&](double uu) { return (uu - u0) * scale; };
   auto py = [&](double zz) { return (ztop - zz) * scale; };
   // floor and the top of the outer cylinder
-  img.fill_rect(0, int(py(0)), W, H, Rgb{70, 70, 80});
-  if (p.outer_height < ztop) {
+  if (opt.decorations) img.fill_rect(0, int(py(0)), W, H, Rgb{70, 70, 80});
+  if (opt.decorations && p.outer_height < ztop) {
     const int y = int(py(p.outer_height));
     img.fill_rect(0, y, W, y + 2, Rgb{120, 120, 140});
   }
@@ -83,8 +84,14 @@ void write_front_view(const CellScene& sc, const CellParameters& p, double time,
     const Rgb base{std::uint8_t(205 * s), std::uint8_t(215 * s), std::uint8_t(230 * s)};
     img.draw_sphere(px(u[k]), py(z[k]), std::max(0.8, g.radius[k] * scale), base);
   }
-  if (!opt.label.empty()) img.draw_text(8, 8, opt.label, Rgb{255, 220, 120}, std::max(1, W / 500));
-  img.write_png(png_path);
+  if (opt.decorations && !opt.label.empty())
+    img.draw_text(8, 8, opt.label, Rgb{255, 220, 120}, std::max(1, W / 500));
+  return img;
+}
+
+void write_front_view(const CellScene& sc, const CellParameters& p, double time,
+                      const FrontViewOptions& opt, const std::string& png_path) {
+  render_front_view(sc, p, time, opt).write_png(png_path);
 }
 
 } // namespace airgrain
