@@ -7,6 +7,7 @@ add_library(airgrain_core STATIC
   json_writer.cc
   parameters.cc
   progress.cc
+  run_manifest.cc
   run_directory.cc
   series_csv.cc
   signals.cc

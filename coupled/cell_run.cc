@@ -3,10 +3,12 @@
 #include "core/exit_codes.h"
 #include "core/hdf5_file.h"
 #include "core/input_error.h"
+#include "core/iso_time.h"
 #include "core/json_writer.h"
 #include "core/parameters.h"
 #include "core/progress.h"
 #include "core/run_directory.h"
+#include "core/run_manifest.h"
 #include "core/series_csv.h"
 #include "core/signals.h"
 #include "core/timers.h"
@@ -28,10 +30,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -40,19 +40,6 @@ namespace fs = std::filesystem;
 namespace airgrain {
 
 namespace {
-
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
-std::string hostname() {
-  char buf[256] = "unknown";
-  gethostname(buf, sizeof buf - 1);
-  return buf;
-}
 
 // The watchdog (DESIGN.md §5): non-finite state, speed or overlap beyond bounds, grains lost.
 struct WatchdogReport {
@@ -350,9 +337,9 @@ void CellRun::write_manifest(const std::string& status, const std::string& messa
   j.value("version", version);
   j.value("git", git_version);
   j.value("case", p_.source_file);
-  j.value("host", hostname());
+  j.value("host", host_name());
   j.value("started", started_);
-  j.value("ended", now_iso());
+  j.value("ended", utc_now_iso());
   j.value("status", status);
   if (!message.empty()) j.value("message", message);
   if (!restarted_from_.empty()) j.value("restarted_from", restarted_from_);
@@ -366,20 +353,7 @@ void CellRun::write_manifest(const std::string& status, const std::string& messa
   j.value("particle_steps_per_second",
           loop_seconds_ > 0 ? steps * double(sys.particles.n_local()) / loop_seconds_ : 0.0);
   j.value("models", sys.describe_models());
-  // active effects and phases with their share of wall time (entries never timed are left out)
-  for (const auto kind : {TimerTable::Kind::effect, TimerTable::Kind::phase}) {
-    j.begin_array(kind == TimerTable::Kind::effect ? "effects" : "phases");
-    for (const auto& e : timers_.entries())
-      if (e.kind == kind && e.calls > 0) {
-        j.begin_object();
-        j.value("name", e.name);
-        if (kind == TimerTable::Kind::effect) j.value("detail", e.description);
-        j.value("seconds", e.seconds);
-        j.value("share_of_wall_time", wall > 0 ? e.seconds / wall : 0.0);
-        j.end_object();
-      }
-    j.end_array();
-  }
+  write_time_shares(j, timers_, wall);
   j.begin_object("figures");
   j.value("Gamma", p_.gamma_value());
   j.value("frequency_hz", p_.angular_frequency() / (2 * M_PI));
@@ -406,7 +380,7 @@ void CellRun::write_manifest(const std::string& status, const std::string& messa
 }
 
 int CellRun::execute() {
-  started_ = now_iso();
+  started_ = utc_now_iso();
   parse_input();
   if (cl_.print_parameters) {
     print_parameter_documentation(prm_, std::cout);
