@@ -74,6 +74,20 @@ std::vector<double> final_positions(const std::string& run_dir) {
   for (const auto& v : f.read_vec3("/angular_velocity")) out.insert(out.end(), {v.x, v.y, v.z});
   return out;
 }
+// 2N steps in one go into a (checkpoint every N), and N steps, then N more after a restart into
+// b: the final grain states must agree to the last bit.
+void expect_restart_bit_identical(const std::string& prm, const std::string& a,
+                                  const std::string& b) {
+  ASSERT_EQ(run(prm + " --set \"Time/end time=0.004\" --output " + a).code, 0);
+  ASSERT_EQ(run(prm + " --set \"Time/end time=0.002\" --output " + b).code, 0);
+  const Result r = run("--restart " + b + " --set \"Time/end time=0.004\"");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto pa = final_positions(a), pb = final_positions(b);
+  ASSERT_EQ(pa.size(), pb.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < pa.size(); ++k) differ += pa[k] != pb[k];
+  EXPECT_EQ(differ, 0u) << "restart must continue the same trajectory bit for bit (" << prm << ")";
+}
 } // namespace
 
 TEST(CellCli, BadInputExitsTwoAndWritesNothing) {
@@ -113,17 +127,7 @@ TEST(CellCli, UnsafeTimeStepRefusedWithTheNumbers) {
 
 TEST(CellCli, RestartIsBitIdentical) {
   const std::string a = scratch("straight"), b = scratch("restarted");
-  // 2N steps in one go (checkpoint every N) ...
-  ASSERT_EQ(run(tiny + " --set \"Time/end time=0.004\" --output " + a).code, 0);
-  // ... and N steps, then N more after a restart
-  ASSERT_EQ(run(tiny + " --set \"Time/end time=0.002\" --output " + b).code, 0);
-  const Result r = run("--restart " + b + " --set \"Time/end time=0.004\"");
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto pa = final_positions(a), pb = final_positions(b);
-  ASSERT_EQ(pa.size(), pb.size());
-  std::size_t differ = 0;
-  for (std::size_t k = 0; k < pa.size(); ++k) differ += pa[k] != pb[k];
-  EXPECT_EQ(differ, 0u) << "restart must continue the same trajectory bit for bit";
+  expect_restart_bit_identical(tiny, a, b);
   // series.csv of the restarted run holds each time once
   std::ifstream in(b + "/series.csv");
   std::string line;
@@ -145,15 +149,8 @@ TEST(CellCli, RestartWithAirIsBitIdentical) {
                           "enabled = gravity, vibration, grain contacts, walls, friction, air\nend";
   const std::string prm = write_case("air_restart", air);
   const std::string a = scratch("air_straight"), b = scratch("air_restarted");
-  ASSERT_EQ(run(prm + " --set \"Time/end time=0.004\" --output " + a).code, 0);
-  ASSERT_EQ(run(prm + " --set \"Time/end time=0.002\" --output " + b).code, 0);
-  const Result r = run("--restart " + b + " --set \"Time/end time=0.004\"");
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto pa = final_positions(a), pb = final_positions(b);
-  ASSERT_EQ(pa.size(), pb.size());
+  expect_restart_bit_identical(prm, a, b);
   std::size_t differ = 0;
-  for (std::size_t k = 0; k < pa.size(); ++k) differ += pa[k] != pb[k];
-  EXPECT_EQ(differ, 0u) << "restart with air must continue the same trajectory bit for bit";
   auto air_state = [](const std::string& dir) {
     Hdf5File f(dir + "/checkpoints/checkpoint_000000004000.h5", Hdf5File::Mode::read);
     std::vector<double> v = f.read_doubles("/air/pressure");
