@@ -294,47 +294,49 @@ void CellParameters::parse(ParameterHandler& prm) {
     return std::string(b);
   };
   if (void_pixels_per_diameter > 0 && void_pixels_per_diameter < 4)
-    throw InputError(f, "Output/void pixels per diameter", num(void_pixels_per_diameter),
+    throw InputError(origin("Output/void pixels per diameter"), "Output/void pixels per diameter",
+                     num(void_pixels_per_diameter),
                      "0 (off) or at least 4 pixels per diameter (the image pipeline needs them)");
   if (fill_height > outer_height)
-    throw InputError(f, "Cell/fill height", num(fill_height),
+    throw InputError(origin("Cell/fill height"), "Cell/fill height", num(fill_height),
                      "at most the outer cylinder height (Cell/outer height = " + num(outer_height) +
                          " m)");
   if (outer_height > inner_height)
-    throw InputError(f, "Cell/outer height", num(outer_height),
+    throw InputError(origin("Cell/outer height"), "Cell/outer height", num(outer_height),
                      "at most Cell/inner height = " + num(inner_height) + " m");
   if (sizes.max_diameter() >= gap)
-    throw InputError(f, "Grains/diameter", num(sizes.diameter),
+    throw InputError(origin("Grains/diameter"), "Grains/diameter", num(sizes.diameter),
                      "largest bead (" + num(sizes.max_diameter()) +
                          " m) below Cell/gap = " + num(gap) + " m");
   if (sizes.kind != SizeDistribution::monodisperse &&
       sizes.spread >= (sizes.kind == SizeDistribution::gaussian ? 0.5 : 1.0) * sizes.diameter)
-    throw InputError(f, "Grains/size spread", num(sizes.spread),
+    throw InputError(origin("Grains/size spread"), "Grains/size spread", num(sizes.spread),
                      "below the diameter (uniform) or half of it (gaussian)");
   if (has_effect("air")) {
     air.parse(prm, f);
     air.slab_grid(*this, f); // checks the geometry and the grid
   }
   if (has_effect("rolling resistance") && rolling_friction <= 0)
-    throw InputError(f, "Contacts/rolling friction", num(rolling_friction),
-                     "> 0 when the effect 'rolling resistance' is enabled");
+    throw InputError(origin("Contacts/rolling friction"), "Contacts/rolling friction",
+                     num(rolling_friction), "> 0 when the effect 'rolling resistance' is enabled");
   if (has_effect("vibration") && amplitude > 0 && frequency <= 0 && gamma <= 0 &&
       motion_expression.empty())
-    throw InputError(f, "Vibration/frequency", num(frequency),
+    throw InputError(origin("Vibration/frequency"), "Vibration/frequency", num(frequency),
                      "> 0 (or Vibration/Gamma > 0) when the effect 'vibration' is enabled");
   if (friction_model == FrictionModel::velocity_weakening && mu_d > mu_s)
-    throw InputError(f, "Contacts/dynamic friction", num(mu_d),
+    throw InputError(origin("Contacts/dynamic friction"), "Contacts/dynamic friction", num(mu_d),
                      "at most Contacts/static friction = " + num(mu_s));
   if (geometry == CellGeometry::slab && slab_length < 6 * sizes.max_diameter())
-    throw InputError(f, "Cell/slab length", num(slab_length),
+    throw InputError(origin("Cell/slab length"), "Cell/slab length", num(slab_length),
                      "at least 6 bead diameters (" + num(6 * sizes.max_diameter()) + " m)");
   if (geometry == CellGeometry::sector &&
       inner_radius * sector_angle_deg * M_PI / 180.0 < 6 * sizes.max_diameter())
-    throw InputError(f, "Cell/sector angle", num(sector_angle_deg),
+    throw InputError(origin("Cell/sector angle"), "Cell/sector angle", num(sector_angle_deg),
                      "an arc at the inner radius of at least 6 bead diameters (>= " +
                          num(6 * sizes.max_diameter() / inner_radius * 180.0 / M_PI) + " degrees)");
   if (!import_dump.empty() && !std::ifstream(import_dump))
-    throw InputError(f, "Grains/import dump", import_dump, "an existing dump file");
+    throw InputError(origin("Grains/import dump"), "Grains/import dump", import_dump,
+                     "an existing dump file");
 }
 
 double CellParameters::angular_frequency() const {
@@ -371,6 +373,14 @@ DemSettings CellParameters::dem_settings() const {
   s.skin = neighbour_skin;
   s.spatial_sort = spatial_sort;
   return s;
+}
+
+std::string CellParameters::origin(const std::string& entry) const {
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq != std::string::npos && o.substr(0, eq) == entry) return "--set " + o;
+  }
+  return source_file;
 }
 
 } // namespace airgrain

@@ -78,7 +78,10 @@ struct CellParameters {
   // Air (used when effects name "air")
   AirParameters air;
 
-  std::string source_file; // for error messages
+  std::string source_file;            // for error messages
+  std::vector<std::string> overrides; // the command line's --set section/entry=value
+  // Where an entry's value came from, for error messages: "--set entry=value" or the case file.
+  std::string origin(const std::string& entry) const;
 
   static void declare(dealii::ParameterHandler& prm);
   // Reads the entries and checks their consistency; throws InputError naming source_file.

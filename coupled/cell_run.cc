@@ -181,6 +181,7 @@ void CellRun::parse_input() {
   if (file.empty() && !cl_.print_parameters)
     throw InputError("command line", "case file", "(none)", "a parameter file CASE.prm");
   p_.source_file = file;
+  p_.overrides = cl_.overrides;
   parse_parameters(prm_, file, cl_.overrides);
   p_.parse(prm_);
 }
@@ -419,7 +420,7 @@ int CellRun::execute() {
     char dt_text[32], lim_text[32];
     std::snprintf(dt_text, sizeof dt_text, "%g", p_.dt);
     std::snprintf(lim_text, sizeof lim_text, "%.4g", limits_.max_dt());
-    throw InputError(p_.source_file, "Time/time step", dt_text,
+    throw InputError(p_.origin("Time/time step"), "Time/time step", dt_text,
                      std::string("at most ") + lim_text + " s (" + limits_.explain(p_.dt) +
                          "), or set Time/accept unsafe time step = true");
   }

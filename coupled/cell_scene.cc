@@ -92,7 +92,8 @@ void add_cell_grains(CellScene& sc, const CellParameters& p) {
   try {
     sc.fill = fill_region(sys, region, p.sizes, p.solid_fraction, p.seed);
   } catch (const std::invalid_argument& e) {
-    throw InputError(p.source_file, "Cell/solid fraction", std::to_string(p.solid_fraction),
+    throw InputError(p.origin("Cell/solid fraction"), "Cell/solid fraction",
+                     std::to_string(p.solid_fraction),
                      std::string("a fill the cell can hold: ") + e.what());
   }
 }

@@ -100,6 +100,9 @@ TEST(CellCli, BadInputExitsTwoAndWritesNothing) {
                    {"above.prm", "fill height", "0.1", "outer cylinder height"}, scratch("o4"));
   expect_bad_input(tiny + " --set Cell/geometry=torus", {"geometry", "torus"}, scratch("o5"));
   expect_bad_input(tiny + " --frobnicate", {"--frobnicate"}, scratch("o6"));
+  // a value from the command line that fails a consistency check names --set, not the case file
+  expect_bad_input(tiny + " --set \"Cell/fill height=0.1\"",
+                   {"--set Cell/fill height=0.1", "outer cylinder height"}, scratch("o7"));
   // an existing run directory: refused, its files untouched
   const std::string out = scratch("existing");
   fs::create_directories(out);
