@@ -52,7 +52,9 @@ ChainDynamicsResult run_chain_dynamics(const ChainDynamicsSettings& s) {
   const double f_air = s.pressure_difference * M_PI * r * r;
   sys.fluid.resize(sys.particles.n_local());
   for (std::size_t i = 0; i < sys.particles.n_local(); ++i)
-    if (sys.particles.id[i] < n) sys.fluid.force[i] = {0, f_air, 0};
+    if (sys.particles.id[i] < n)
+      sys.fluid.force[i] =
+          s.air_forces.empty() ? Vec3{0, f_air, 0} : s.air_forces.at(sys.particles.id[i]);
   sys.setup();
 
   ChainDynamicsResult res;

@@ -28,6 +28,9 @@ struct ChainDynamicsSettings {
   Material material = Material::glass_beads();
   EndSupport supports = EndSupport::fixed_beads;
   double pressure_difference = 20; // Delta p [Pa]
+  // Per-bead air force [N] (chain frame, x along the chain); empty: the prescribed load
+  // Delta p pi R^2 along +y on every bead. Set from the air flow solved around the chain.
+  std::vector<Vec3> air_forces;
   double dt = 5e-8;
   double end_time = 1e-2;
   double output_interval = 2e-5;

@@ -64,7 +64,36 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.enter_subsection("Air load");
   prm.declare_entry("pressure difference", "20", Patterns::Double(0),
                     "Delta p on the lower side of the chain above ambient [Pa] (paper: 20); "
-                    "applied as the prescribed pressure load Delta p pi R^2 per bead");
+                    "applied as the prescribed pressure load Delta p pi R^2 per bead, or as the "
+                    "pressure difference that drives the air flow (model = flow)");
+  prm.declare_entry("model", "prescribed", Patterns::Selection("prescribed|flow"),
+                    "prescribed: Delta p pi R^2 on every bead, across the chain (+y); flow: the "
+                    "steady air flow along the chain axis, the chain on the axis of a tube, solved "
+                    "by the SUPG/PSPG-stabilized axisymmetric Navier-Stokes model "
+                    "(vms_chain/axisymmetric_flow.h), driven by Delta p between the tube's inlet "
+                    "and outlet; the pressure + shear force on each bead loads the breakage stage "
+                    "(along the chain axis)");
+  prm.enter_subsection("Flow");
+  prm.declare_entry("tube radius", "2", Patterns::Double(1.2, 1000),
+                    "Radius of the tube around the chain, in bead radii");
+  prm.declare_entry("neck radius", "0.3", Patterns::Double(0.01, 0.6),
+                    "Radius of the solid neck that fills the cusp between touching beads, in "
+                    "bead radii (above the overlap's contact radius sqrt(R delta))");
+  prm.declare_entry("inlet length", "1", Patterns::Double(1, 1000),
+                    "Tube length from the first bead centre to the inlet, in tube radii");
+  prm.declare_entry("outlet length", "1", Patterns::Double(1, 1000),
+                    "Tube length from the last bead centre to the outlet, in tube radii");
+  prm.declare_entry("cells per half circle", "32", Patterns::Integer(8, 512),
+                    "Cells along half a bead outline (a multiple of 4)");
+  prm.declare_entry("degree", "2", Patterns::Integer(1, 3), "Q_k, equal order for u and p");
+  prm.declare_entry("air density", "1.2", Patterns::Double(0), "rho [kg/m^3] (paper Table II)");
+  prm.declare_entry("air viscosity", "1.82e-5", Patterns::Double(0), "mu [Pa s] (paper Table II)");
+  prm.declare_entry("continuation steps", "1", Patterns::Integer(1, 100),
+                    "Load steps on Delta p (a failed step is retried with half the increment)");
+  prm.declare_entry("linear solver", "gmres ilu", Patterns::Selection("gmres ilu|gmres amg|direct"),
+                    "GMRES with Trilinos ILU(2) or ML AMG, or the direct Amesos KLU solve; GMRES "
+                    "falls back to the direct solve when it does not converge");
+  prm.leave_subsection();
   prm.leave_subsection();
 
   prm.enter_subsection("Friction");
@@ -154,6 +183,40 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
 
   prm.enter_subsection("Air load");
   dynamics.pressure_difference = prm.get_double("pressure difference");
+  air_load = prm.get("model") == "flow" ? AirLoadModel::flow : AirLoadModel::prescribed;
+  prm.enter_subsection("Flow");
+  {
+    const double r = 0.5 * dynamics.diameter, spacing = dynamics.diameter - dynamics.overlap;
+    flow = AxisymmetricFlowSettings{};
+    flow.bead_centres.clear();
+    for (int i = 0; i < dynamics.n_beads; ++i)
+      flow.bead_centres.push_back((i - 0.5 * (dynamics.n_beads - 1)) * spacing);
+    flow.bead_radius = r;
+    flow.tube_radius = prm.get_double("tube radius") * r;
+    flow.neck_radius = prm.get_double("neck radius") * r;
+    flow.upstream_length = prm.get_double("inlet length") * flow.tube_radius;
+    flow.downstream_length = prm.get_double("outlet length") * flow.tube_radius;
+    flow.cells_per_half_circle = unsigned(prm.get_integer("cells per half circle"));
+    if (flow.cells_per_half_circle % 4)
+      reject_parameter(file, "Air load/Flow/cells per half circle",
+                       text(flow.cells_per_half_circle), "a multiple of 4");
+    flow.degree = unsigned(prm.get_integer("degree"));
+    flow.density = prm.get_double("air density");
+    flow.viscosity = prm.get_double("air viscosity");
+    flow.drive = FlowDrive::pressure_drop;
+    flow.inlet_pressure = dynamics.pressure_difference;
+    flow.continuation_steps = unsigned(prm.get_integer("continuation steps"));
+    const std::string ls = prm.get("linear solver");
+    flow.linear_solver = ls == "direct"      ? FlowLinearSolver::direct
+                         : ls == "gmres amg" ? FlowLinearSolver::gmres_amg
+                                             : FlowLinearSolver::gmres_ilu;
+    const double a_overlap = std::sqrt(r * r - 0.25 * spacing * spacing);
+    if (air_load == AirLoadModel::flow && flow.neck_radius <= a_overlap)
+      reject_parameter(file, "Air load/Flow/neck radius", text(flow.neck_radius / r),
+                       "above the overlap's contact radius " + text(a_overlap / r) +
+                           " (in bead radii)");
+  }
+  prm.leave_subsection();
   prm.leave_subsection();
 
   prm.enter_subsection("Friction");

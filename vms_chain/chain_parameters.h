@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "vms_chain/axisymmetric_flow.h"
 #include "vms_chain/bead_contact.h"
 #include "vms_chain/chain_dynamics.h"
 
@@ -14,12 +15,15 @@ namespace airgrain::chain {
 
 enum class ChainMode { chain, accuracy_study, lifetime_sweep };
 enum class ContactModulus { galerkin, hertz };
+enum class AirLoadModel { prescribed, flow };
 
 struct ChainParameters {
   std::string source_file;
   ChainMode mode = ChainMode::chain;
   BeadContactSettings bead;       // the Galerkin prestress
   ChainDynamicsSettings dynamics; // the breakage stage
+  AirLoadModel air_load = AirLoadModel::prescribed;
+  AxisymmetricFlowSettings flow; // the air flow along the chain (air_load = flow)
   ContactModulus contact_modulus = ContactModulus::galerkin;
   bool compare_with_hertz_chain = true;
   bool accept_unsafe_dt = false;

@@ -154,4 +154,34 @@ void write_displacement_plot(const std::vector<double>& time,
   plot.write_png(path, 900, 560);
 }
 
+std::vector<std::string> write_flow_pictures(const AxisymmetricFlow& flow,
+                                             const AxisymmetricFlowSettings& s,
+                                             const std::string& prefix) {
+  const double z_lo = s.bead_centres.front() - s.upstream_length;
+  const double z_hi = s.bead_centres.back() + s.downstream_length, rt = s.tube_radius;
+  const int cols = 1400, half = std::max(20, int(std::lround(cols * rt / (z_hi - z_lo))));
+  const AxisymmetricFlow::Raster ras = flow.raster(half, cols, 0, rt, z_lo, z_hi);
+  std::vector<double> y_values(2 * half);
+  for (int j = 0; j < 2 * half; ++j) y_values[j] = 1e6 * (-rt + (j + 0.5) * rt / half);
+  std::vector<std::string> written;
+  for (const bool speed : {true, false}) {
+    std::vector<std::vector<double>> v(2 * half, std::vector<double>(cols));
+    for (int j = 0; j < 2 * half; ++j)
+      for (int i = 0; i < cols; ++i) {
+        const int ir = j < half ? half - 1 - j : j - half; // mirror: row 0 at y = -R_t
+        const std::size_t k = std::size_t(i) * half + ir;
+        v[j][i] = speed ? ras.speed[k] : ras.pressure[k];
+      }
+    const std::string title = speed ? "AIR SPEED |U| (M/S) ALONG THE CHAIN IN THE TUBE"
+                                    : "AIR PRESSURE (PA) ALONG THE CHAIN IN THE TUBE";
+    const Image img = analysis::heat_map(v, 1e6 * z_lo, 1e6 * z_hi, y_values, false, title,
+                                         "X ALONG THE CHAIN AXIS (UM)", "Y (UM)", cols + 120,
+                                         std::max(200, 2 * half + 90));
+    const std::string file = prefix + (speed ? "flow_speed.png" : "flow_pressure.png");
+    img.write_png(file);
+    written.push_back(file);
+  }
+  return written;
+}
+
 } // namespace airgrain::chain

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/vec3.h"
+#include "vms_chain/axisymmetric_flow.h"
 #include "vms_chain/bead_contact.h"
 
 namespace airgrain::chain {
@@ -28,5 +29,12 @@ std::vector<std::string> write_stress_pictures(const BeadContactModel& bead,
 void write_displacement_plot(const std::vector<double>& time,
                              const std::vector<std::vector<Vec3>>& displacement,
                              double chain_lifetime, const std::string& path);
+
+// The air speed |u| and the pressure on the plane through the chain (tube) axis: x along the
+// axis, y radial (mirrored), from the axisymmetric flow. Writes <prefix>flow_speed.png and
+// <prefix>flow_pressure.png; returns the file names.
+std::vector<std::string> write_flow_pictures(const AxisymmetricFlow& flow,
+                                             const AxisymmetricFlowSettings& s,
+                                             const std::string& prefix);
 
 } // namespace airgrain::chain

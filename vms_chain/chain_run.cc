@@ -19,6 +19,7 @@
 #include "core/series_csv.h"
 #include "core/timers.h"
 #include "core/version.h"
+#include "vms_chain/axisymmetric_flow.h"
 #include "vms_chain/chain_parameters.h"
 #include "vms_chain/chain_pictures.h"
 #include "vms_chain/hertz.h"
@@ -228,9 +229,69 @@ int ChainRun::run_chain_study() {
               << " Pa (Hertz(F) " << 100 * e.p_force << " %), k_n FE/Hertz = " << k_fe / k_hertz
               << "\n";
 
-  // 2. Breakage of the floating chain: the FE-informed chain (contact modulus from the
-  // Galerkin bead's load), and the Hertz-Mindlin chain of granular/.
+  // 2. The air load: prescribed (Delta p pi R^2 across the chain on every bead) or from the air
+  // flow along the chain solved by the stabilized Navier-Stokes model (scene switch).
   ChainDynamicsSettings d = p_.dynamics;
+  if (p_.air_load == AirLoadModel::flow) {
+    const int t_air = timers_.add("air flow", TimerTable::Kind::effect,
+                                  "SUPG/PSPG axisymmetric Navier-Stokes around the chain");
+    AxisymmetricFlow flow(p_.flow);
+    AxisymmetricFlowResult fr;
+    {
+      auto sc = timers_.scope(t_air);
+      fr = flow.solve();
+    }
+    figure("flow_converged", fr.converged ? 1 : 0);
+    figure("flow_dofs", fr.n_dofs);
+    figure("flow_cells", fr.n_cells);
+    figure("flow_newton_iterations", fr.newton_iterations);
+    figure("flow_linear_iterations", fr.linear_iterations);
+    figure("flow_direct_solves", fr.direct_solves);
+    figure("flow_wall_seconds", fr.wall_seconds);
+    if (!fr.converged) {
+      write_manifest();
+      std::cerr << "airgrain-chain: the air flow did not converge: " << fr.message << "\n";
+      return exit_numerical_instability;
+    }
+    const double r = p_.bead.radius, f_prescribed = p_.dynamics.pressure_difference * M_PI * r * r;
+    double total = 0;
+    d.air_forces.assign(p_.dynamics.n_beads, Vec3{0, 0, 0});
+    {
+      auto sc = timers_.scope(t_out);
+      flow.write_vtu(dir_->file("flow.vtu"));
+      write_flow_pictures(flow, p_.flow, dir_->file(""));
+      SeriesCsv csv(dir_->file("bead_air_force.csv"),
+                    {"bead", "x [m]", "axial force [N]", "pressure part [N]", "viscous part [N]",
+                     "prescribed dp pi R^2 [N]", "axial / prescribed"});
+      for (int i = 0; i < p_.dynamics.n_beads; ++i) {
+        const BodyForce& f = fr.bead_force[i];
+        d.air_forces[i] = {f.axial, 0, 0}; // the flow axis is the chain axis x
+        total += f.axial;
+        csv.row({double(i + 1), p_.flow.bead_centres[i], f.axial, f.axial_pressure, f.axial_viscous,
+                 f_prescribed, f.axial / f_prescribed});
+      }
+    }
+    const double gap = p_.flow.tube_radius - r;
+    figure("flow_total_axial_force_N", total);
+    figure("flow_mean_bead_force_N", total / p_.dynamics.n_beads);
+    figure("flow_first_bead_force_N", fr.bead_force.front().axial);
+    figure("flow_last_bead_force_N", fr.bead_force.back().axial);
+    figure("prescribed_bead_force_N", f_prescribed);
+    figure("flow_mean_bead_force_over_prescribed", total / p_.dynamics.n_beads / f_prescribed);
+    figure("flow_rate_m3_per_s", fr.flow_rate);
+    figure("flow_max_speed_m_per_s", fr.max_velocity);
+    figure("flow_gap_reynolds", p_.flow.density * fr.max_velocity * gap / p_.flow.viscosity);
+    figure("flow_inlet_mean_pressure_Pa", fr.inlet_mean_pressure);
+    figure("flow_outlet_mean_pressure_Pa", fr.outlet_mean_pressure);
+    if (!quiet)
+      std::cerr << "air flow: " << fr.n_dofs << " dofs, " << fr.newton_iterations
+                << " Newton iterations, " << num(fr.wall_seconds) << " s; max |u| "
+                << num(fr.max_velocity) << " m/s; force per bead " << num(total / d.n_beads)
+                << " N along the chain (prescribed dp pi R^2 = " << num(f_prescribed) << " N)\n";
+  }
+
+  // 3. Breakage of the floating chain: the FE-informed chain (contact modulus from the
+  // Galerkin bead's load), and the Hertz-Mindlin chain of granular/.
   const double fe_scale = res.force / pair.force(delta);
   d.modulus_scale = p_.contact_modulus == ContactModulus::galerkin ? fe_scale : 1.0;
   check_time_step(p_, d);
@@ -265,7 +326,7 @@ int ChainRun::run_chain_study() {
     return exit_numerical_instability;
   }
   if (p_.compare_with_hertz_chain) {
-    ChainDynamicsSettings h = p_.dynamics;
+    ChainDynamicsSettings h = d; // the same air load
     h.modulus_scale = 1.0;
     ChainDynamicsResult hr;
     {

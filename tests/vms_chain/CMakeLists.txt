@@ -7,3 +7,5 @@ target_compile_definitions(chain_run_test PRIVATE AIRGRAIN_SOURCE_DIR="${CMAKE_S
                            AIRGRAIN_CHAIN_EXE="$<TARGET_FILE:airgrain-chain>")
 add_dependencies(chain_run_test airgrain-chain)
 airgrain_add_test(chain_refinement_study_test slow SOURCES refinement_study_test.cc mpi_main.cc LIBS airgrain_chain)
+airgrain_add_test(chain_flow_validation_test validation SOURCES flow_validation_test.cc mpi_main.cc LIBS airgrain_chain)
+airgrain_add_test(chain_flow_accuracy_study_test slow SOURCES flow_accuracy_study_test.cc mpi_main.cc LIBS airgrain_chain)

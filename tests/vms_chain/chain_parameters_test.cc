@@ -40,5 +40,17 @@ TEST(ChainParameters, RejectsOverlapBeyondHertz) {
   EXPECT_THROW(parse({"Friction/dynamic friction=0.9"}), InputError);
 }
 
+TEST(ChainParameters, AirFlowScene) {
+  const ChainParameters p = parse({"Air load/model=flow"});
+  EXPECT_EQ(p.air_load, AirLoadModel::flow);
+  ASSERT_EQ(p.flow.bead_centres.size(), 11u);
+  EXPECT_NEAR(p.flow.bead_centres[1] - p.flow.bead_centres[0], 330e-6 - 6.6e-8, 1e-15);
+  EXPECT_DOUBLE_EQ(p.flow.inlet_pressure, 20);
+  EXPECT_EQ(p.flow.drive, FlowDrive::pressure_drop);
+  // the neck must be wider than the overlap's contact radius (0.02 R here)
+  EXPECT_THROW(parse({"Air load/model=flow", "Air load/Flow/neck radius=0.01"}), InputError);
+  EXPECT_THROW(parse({"Air load/Flow/cells per half circle=30"}), InputError);
+}
+
 } // namespace
 } // namespace airgrain::chain

@@ -43,4 +43,31 @@ TEST(ChainRun, PaperSceneWritesPicturesHistoryAndLifetime) {
   fs::remove_all(out);
 }
 
+TEST(ChainRun, AirFlowSceneWritesFlowFieldAndBeadForces) {
+  const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_flow_test";
+  fs::remove_all(out);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_air_flow.prm";
+  // coarse contact cells, a coarse Q1 air mesh and a short breakage run keep the test short
+  ASSERT_EQ(run(scene + " --output " + out.string() +
+                " --set \"Galerkin/cells per contact radius=8\"" +
+                " --set \"Air load/Flow/cells per half circle=16\"" +
+                " --set \"Air load/Flow/degree=1\" --set \"Time/end time=1e-4\"" +
+                " --set \"Fine and coarse/compare with hertz chain=false\""),
+            0);
+  for (const char* f : {"run.json", "flow.vtu", "flow_speed.png", "flow_pressure.png",
+                        "bead_air_force.csv", "displacement.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream j(out / "run.json");
+  std::stringstream text;
+  text << j.rdbuf();
+  EXPECT_NE(text.str().find("\"flow_mean_bead_force_N\""), std::string::npos);
+  // 11 beads, one row each (plus the header)
+  std::ifstream csv(out / "bead_air_force.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);)
+    if (!l.empty() && l[0] != '#') ++lines;
+  EXPECT_EQ(lines, 12);
+  fs::remove_all(out);
+}
+
 } // namespace
