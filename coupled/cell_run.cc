@@ -1,5 +1,6 @@
 #include "coupled/cell_run.h"
 
+#include "core/constants.h"
 #include "core/exit_codes.h"
 #include "core/hdf5_file.h"
 #include "core/input_error.h"
@@ -128,6 +129,15 @@ snapshots_up_to(const std::string& dir, const std::string& prefix, double t_ck) 
   return kept;
 }
 
+// Gamma of a prescribed motion z(t): the largest |z''| over the run, at least its first 0.1 s (a
+// few periods of the paper's 17-40 Hz) and at most its first second, sampled at 20000 points.
+double peak_acceleration(const TimeFunction& z, double end_time) {
+  const double T = std::min(1.0, std::max(end_time, 0.1));
+  double a = 0;
+  for (int k = 0; k <= 20000; ++k) a = std::max(a, std::abs(z.second_derivative(T * k / 20000.0)));
+  return a;
+}
+
 class CellRun {
 public:
   CellRun(const CommandLine& cl) : cl_(cl) {}
@@ -168,6 +178,7 @@ private:
   long n_rows_ = 0, n_airborne_rows_ = 0;
   double max_overlap_seen_ = 0;
   double weight_ = 0;
+  double gamma_ = 0;                             // A w^2 / g, or max |z''|/g of a motion expression
   double sum_void_area_ = 0, max_void_area_ = 0; // S* of the series rows
 };
 
@@ -289,8 +300,8 @@ void CellRun::write_view() {
   DemSystem& sys = *scene_.system;
   char name[64], label[128];
   std::snprintf(name, sizeof name, "views/front_t%09.5f.png", sys.time);
-  std::snprintf(label, sizeof label, "T = %.4f S   GAMMA = %.2f   %.1f HZ", sys.time,
-                p_.gamma_value(), p_.angular_frequency() / (2 * M_PI));
+  std::snprintf(label, sizeof label, "T = %.4f S   GAMMA = %.2f   %.1f HZ", sys.time, gamma_,
+                p_.angular_frequency() / (2 * M_PI));
   FrontViewOptions opt;
   opt.width = p_.view_width;
   opt.label = label;
@@ -356,7 +367,7 @@ void CellRun::write_manifest(const std::string& status, const std::string& messa
   j.value("models", sys.describe_models());
   write_time_shares(j, timers_, wall);
   j.begin_object("figures");
-  j.value("Gamma", p_.gamma_value());
+  j.value("Gamma", gamma_);
   j.value("frequency_hz", p_.angular_frequency() / (2 * M_PI));
   j.value("time_step", p_.dt);
   j.value("largest_safe_time_step", limits_.max_dt());
@@ -403,6 +414,9 @@ int CellRun::execute() {
 
   // Scene and grains, then the time-step check: all before anything is written.
   scene_ = make_cell_scene(p_);
+  gamma_ = p_.motion_expression.empty()
+               ? p_.gamma_value()
+               : peak_acceleration(scene_.cell_motion, p_.end_time) / constants::standard_gravity;
   DemSystem& sys = *scene_.system;
   if (restart) {
     Hdf5File f(checkpoint, Hdf5File::Mode::read);
@@ -434,7 +448,7 @@ int CellRun::execute() {
   const bool quiet = cl_.quiet;
   if (!quiet)
     std::cerr << "airgrain-cell " << git_version << ": " << scene_.describe()
-              << "; Gamma = " << p_.gamma_value() << "; " << sys.describe_models() << "\n  "
+              << "; Gamma = " << gamma_ << "; " << sys.describe_models() << "\n  "
               << limits_.explain(p_.dt) << "\n";
 
   sys.attach_timers(&timers_);

@@ -3,6 +3,8 @@
 // exits 143, the watchdog stops an unstable run with exit 3, and Gamma = 11 runs stay finite.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -238,6 +240,28 @@ TEST(CellCli, GammaElevenStaysFiniteAndLosesNoGrain) {
   std::stringstream js;
   js << j.rdbuf();
   EXPECT_NE(js.str().find("\"status\": \"done\""), std::string::npos);
+}
+
+// Gamma in run.json follows a prescribed motion expression: z = 1 mm sin(2 pi 30 t) has
+// Gamma = A w^2 / g = 3.6219 (g = 9.81), even when the run ends before the first peak.
+TEST(CellCli, GammaOfAMotionExpression) {
+  const std::string out = scratch("expression");
+  const Result r = run(tiny + " --set \"Vibration/motion expression=0.001*sin(2*pi*30*t)\" --set " +
+                       "\"Time/end time=0.001\" --output " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out + "/run.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string j = ss.str();
+  const auto at = j.find("\"Gamma\": ");
+  ASSERT_NE(at, std::string::npos);
+  const double gamma = std::stod(j.substr(at + 9));
+  const double exact = 0.001 * std::pow(2 * M_PI * 30, 2) / 9.81;
+  // sampling at 5 us over 0.1 s: peak error (w dt)^2 / 2 = 4e-7; the expression's second
+  // derivative is a finite difference of relative accuracy ~1e-6
+  airgrain::testing::report_measured("Gamma of a motion expression", gamma, exact, 1e-4 * exact,
+                                     "peak |z''|/g sampled over the run");
+  EXPECT_NEAR(gamma, exact, 1e-4 * exact);
 }
 
 TEST(CellCli, PrintParameters) {
