@@ -52,6 +52,14 @@ void write_air_checkpoint(Hdf5File& f, const AirCoupling& coupling) {
   f.write("/air/air_fraction_now", s.phi_cell_now);
   f.write("/air/air_fraction_old", s.phi_cell_old);
   f.write("/air/step", std::vector<double>{s.dt, double(s.steps)});
+  // the conservative d(phi u)/dt history and the BDF2 momentum ledger (issue #4, air side)
+  write_faces(f, "/air/air_fraction_faces_now", s.phi_face_now);
+  write_faces(f, "/air/air_fraction_faces_old", s.phi_face_old);
+  std::vector<double> ledger = as_vector(s.momentum_now);
+  for (const Vec3& v : {s.momentum_old, s.momentum_ledger})
+    for (int c = 0; c < 3; ++c) ledger.push_back(v[c]);
+  ledger.push_back(s.ledger_started ? 1.0 : 0.0);
+  f.write("/air/momentum_ledger", ledger);
   const AirCouplingTotals& t = coupling.totals();
   f.write("/air/totals/to_air", as_vector(t.to_air));
   f.write("/air/totals/to_grains", as_vector(t.to_grains));
@@ -94,6 +102,18 @@ void read_air_checkpoint(const Hdf5File& f, const std::string& checkpoint, DemSy
   if (step.size() != 2) throw InputError(checkpoint, "/air/step", "?", "two values (dt, steps)");
   s.dt = step[0];
   s.steps = int(step[1]);
+  if (f.has("/air/air_fraction_faces_old")) { // absent in checkpoints before the flux form
+    read_faces(f, "/air/air_fraction_faces_now", s.phi_face_now);
+    read_faces(f, "/air/air_fraction_faces_old", s.phi_face_old);
+    const std::vector<double> l = f.read_doubles("/air/momentum_ledger");
+    if (l.size() != 10)
+      throw InputError(checkpoint, "/air/momentum_ledger", std::to_string(l.size()) + " values",
+                       "10 values (momentum now, before, ledger, started)");
+    s.momentum_now = {l[0], l[1], l[2]};
+    s.momentum_old = {l[3], l[4], l[5]};
+    s.momentum_ledger = {l[6], l[7], l[8]};
+    s.ledger_started = l[9] != 0;
+  }
   AirCouplingTotals t;
   t.to_air = as_vec3(f.read_doubles("/air/totals/to_air"));
   t.to_grains = as_vec3(f.read_doubles("/air/totals/to_grains"));

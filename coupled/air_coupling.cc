@@ -11,8 +11,12 @@ namespace airgrain {
 AirCoupling::AirCoupling(const AirGrid& grid, const AirProperties& props,
                          const AirCouplingSettings& s)
     : air_(grid, props), settings_(s) {
-  const double hmax = std::max({grid.h[0], grid.h[1], grid.h[2]});
-  const double hmin = std::min({grid.h[0], grid.h[1], grid.h[2]});
+  // physical cell sizes (the theta step r dtheta is smallest at the inner, largest at the outer
+  // radius)
+  const double h0_lo = grid.step_length(0, grid.radius(-1, 0));
+  const double h0_hi = grid.step_length(0, grid.radius(-1, grid.n[1] - 1));
+  const double hmax = std::max({h0_hi, grid.h[1], grid.h[2]});
+  const double hmin = std::min({h0_lo, grid.h[1], grid.h[2]});
   kernel_width_ = s.kernel_width > 0 ? s.kernel_width : 0.5 * hmax;
   // the stencil holds at most 24 nodes per direction: 6 widths <= 22 cells
   if (kernel_width_ > 3.5 * hmin)
@@ -36,13 +40,20 @@ void AirCoupling::build_stencils(const Particles& p) {
   const AirGrid& g = air_.grid();
   const std::size_t n = p.n_local();
   stencils_.resize(n * 6);
+  basis_.resize(n);
   const double b = kernel_width_;
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
+    // grain position in grid coordinates: (x, y, z) or (theta, r, z), where the Gaussian Psi is
+    // taken in physical distance (arc length r dtheta along theta)
+    const Vec3 xg = g.grid_coordinates(p.x[i]);
+    const double rg = std::hypot(p.x[i][0], p.x[i][1]);
+    basis_[i] = {rg > 0 ? p.x[i][0] / rg : 1.0, rg > 0 ? p.x[i][1] / rg : 0.0};
     for (int d = 0; d < 3; ++d) {
       // grain coordinate in cell units, kept inside non-periodic directions
-      double s = (p.x[i][d] - g.origin[d]) / g.h[d];
+      const double step = g.step_length(d, rg);
+      double s = (xg[d] - g.origin[d]) / g.h[d];
       if (!g.periodic(d)) s = std::clamp(s, 0.0, double(g.n[d]));
-      const double reach = std::max(3 * b, g.h[d]) / g.h[d];
+      const double reach = std::max(3 * b, step) / step;
       for (int kind = 0; kind < 2; ++kind) {
         const double off = kind == 0 ? 0.5 : 0.0; // centres at q + 1/2, faces at q
         Stencil1D& st = stencils_[i * 6 + 2 * d + kind];
@@ -59,7 +70,7 @@ void AirCoupling::build_stencils(const Particles& p) {
             // wall faces carry no unknown: Psi is renormalized on the interior faces
             if (kind == 1 && g.fixed_face(d, q)) continue;
           }
-          const double r = (q + off - s) * g.h[d];
+          const double r = (q + off - s) * step;
           // Psi: a Gaussian of width b (smooth, positive, derivatives of all orders, Eq. 7)
           const double w = std::exp(-r * r / (2 * b * b));
           st.index[st.count] = idx;
@@ -67,9 +78,12 @@ void AirCoupling::build_stencils(const Particles& p) {
           sum += w;
           ++st.count;
         }
+        // normalized: each grain's weights sum to one, so sum_nodes V_p Psi = V_p (solid volume)
+        // and sum_nodes F Psi = F (exchanged momentum) exactly, on any metric
         for (int m = 0; m < st.count; ++m) st.weight[m] /= sum;
       }
     }
+  }
 }
 
 template <class F> void AirCoupling::for_nodes(std::size_t i, int c, F&& f) const {
@@ -80,37 +94,45 @@ template <class F> void AirCoupling::for_nodes(std::size_t i, int c, F&& f) cons
   for (int a = 0; a < sz.count; ++a)
     for (int b = 0; b < sy.count; ++b) {
       const double wzy = sz.weight[a] * sy.weight[b];
+      const double vol = g.volume(c, sy.index[b]); // control volume of the node (metric)
       for (int e = 0; e < sx.count; ++e) {
         const std::size_t idx = c < 0 ? g.cell_index(sx.index[e], sy.index[b], sz.index[a])
                                       : g.face_index(c, sx.index[e], sy.index[b], sz.index[a]);
-        f(idx, wzy * sx.weight[e]);
+        f(idx, wzy * sx.weight[e], vol);
       }
     }
 }
 
+Vec3 AirCoupling::to_grid(std::size_t i, const Vec3& v) const {
+  return air_.grid().to_grid(v, basis_[i][0], basis_[i][1]);
+}
+Vec3 AirCoupling::to_cartesian(std::size_t i, const Vec3& v) const {
+  return air_.grid().to_cartesian(v, basis_[i][0], basis_[i][1]);
+}
+
 void AirCoupling::compute_air_fraction(const Particles& p) {
   const AirGrid& g = air_.grid();
-  const double V = g.cell_volume(), floor = air_.properties().min_air_fraction;
+  const double floor = air_.properties().min_air_fraction;
   const std::size_t n = p.n_local();
   std::vector<double> solid_cell(g.n_cells(), 0.0);
   FaceFields solid;
   solid.resize(g);
+  // Eq. (7) on the grid: phi_a = 1 - (solid volume weighted by Psi) / control volume, floored
   for (std::size_t i = 0; i < n; ++i) {
     const double vp = 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
-    for_nodes(i, -1, [&](std::size_t k, double w) { solid_cell[k] += vp * w; });
+    for_nodes(i, -1, [&](std::size_t k, double w, double V) { solid_cell[k] += vp * w / V; });
     for (int c = 0; c < 3; ++c)
-      for_nodes(i, c, [&](std::size_t k, double w) { solid.c[c][k] += vp * w; });
+      for_nodes(i, c, [&](std::size_t k, double w, double V) { solid.c[c][k] += vp * w / V; });
   }
-  // Eq. (7) on the grid: phi_a = 1 - (solid volume weighted by Psi) / cell volume, floored
   for (std::size_t k = 0; k < g.n_cells(); ++k)
-    air_.phi_cell[k] = std::max(floor, 1.0 - solid_cell[k] / V);
+    air_.phi_cell[k] = std::max(floor, 1.0 - solid_cell[k]);
   for (int c = 0; c < 3; ++c)
     for (std::size_t k = 0; k < solid.c[c].size(); ++k)
-      air_.phi_face.c[c][k] = std::max(floor, 1.0 - solid.c[c][k] / V);
+      air_.phi_face.c[c][k] = std::max(floor, 1.0 - solid.c[c][k]);
   phi_grain_.assign(n, 1.0);
   for (std::size_t i = 0; i < n; ++i) {
     double phi = 0;
-    for_nodes(i, -1, [&](std::size_t k, double w) { phi += w * air_.phi_cell[k]; });
+    for_nodes(i, -1, [&](std::size_t k, double w, double) { phi += w * air_.phi_cell[k]; });
     phi_grain_[i] = phi;
   }
 }
@@ -141,11 +163,12 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
   const std::size_t n = p.n_local();
   const AirGrid& g = air_.grid();
   const double rho = air_.properties().density, mu = air_.properties().viscosity;
+  // a face field at grain i, in Cartesian components
   auto interpolate = [&](std::size_t i, const FaceFields& f) {
     Vec3 v;
     for (int c = 0; c < 3; ++c)
-      for_nodes(i, c, [&](std::size_t k, double w) { v[c] += w * f.c[c][k]; });
-    return v;
+      for_nodes(i, c, [&](std::size_t k, double w, double) { v[c] += w * f.c[c][k]; });
+    return to_cartesian(i, v);
   };
   if (before_step) {
     // drag coefficients and lifts from the air at the start of the step
@@ -170,7 +193,8 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
       Vec3 torque{};
       if (need_vorticity) {
         Vec3 curl{};
-        for_nodes(i, -1, [&](std::size_t k, double wt) { curl += wt * vort[k]; });
+        for_nodes(i, -1, [&](std::size_t k, double wt, double) { curl += wt * vort[k]; });
+        curl = to_cartesian(i, curl);
         if (settings_.saffman_lift) lift_[i] += air_forces::saffman_mei_lift(rho, mu, d, w, curl);
         const Vec3 Om = 0.5 * curl - p.omega[i];
         if (settings_.magnus_lift) lift_[i] += air_forces::magnus_lift(rho, mu, d, w, Om);
@@ -192,7 +216,8 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
     dem.fluid.drag_k[i] = k_grain_[i];
     Vec3 f = lift_[i];
     // -V_p grad p, with the imposed mean gradient -G of periodic boxes
-    if (settings_.pressure_gradient) f += vp * (air_.driving_gradient - interpolate(i, gradp));
+    if (settings_.pressure_gradient)
+      f += vp * (to_cartesian(i, air_.driving_gradient) - interpolate(i, gradp));
     if (settings_.buoyancy) f -= vp * rho * g_eff; // Archimedes
     // the next half kick uses the stored p.f, computed with the previous load: swap the load in
     // place so that the DEM delivers exactly dt_air times this force (exact momentum ledger)
@@ -202,6 +227,20 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
   }
 }
 
+Vec3 AirCoupling::volume_integral(const FaceFields& f) const {
+  const AirGrid& g = air_.grid();
+  Vec3 s;
+  for (int c = 0; c < 3; ++c) {
+    const auto m = g.dims(c);
+    for (int k = 0; k < m[2]; ++k)
+      for (int j = 0; j < m[1]; ++j) {
+        const double V = g.volume(c, j);
+        for (int i = 0; i < m[0]; ++i) s[c] += f.c[c][g.face_index(c, i, j, k)] * V;
+      }
+  }
+  return s;
+}
+
 AirStepInfo AirCoupling::step(DemSystem& dem, double dt_air) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -209,14 +248,13 @@ AirStepInfo AirCoupling::step(DemSystem& dem, double dt_air) {
   Particles& p = dem.particles;
   const std::size_t n = p.n_local();
   const AirGrid& g = air_.grid();
-  const double V = g.cell_volume();
   if (dem.fluid.force.size() != n) dem.fluid.resize(n);
-  // 1. the impulse the DEM delivered since the last air step
-  Vec3 J_total{};
-  for (const Vec3& j : dem.fluid.drag_impulse) J_total += j;
-  totals_.to_grains += J_total;
   // 2. grain -> cell maps from the current positions, phi of Eq. (7)
   build_stencils(p);
+  // 1. the impulse the DEM delivered since the last air step, in grid components at the grain
+  Vec3 J_total{};
+  for (std::size_t i = 0; i < n; ++i) J_total += to_grid(i, dem.fluid.drag_impulse[i]);
+  totals_.to_grains += J_total;
   compute_air_fraction(p);
   // 3. drag coefficients and lifts for the coming interval
   compute_loads(dem, true);
@@ -230,36 +268,30 @@ AirStepInfo AirCoupling::step(DemSystem& dem, double dt_air) {
         reaction_.c[c][k] = -air_.last_drag().c[c][k];
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& J = dem.fluid.drag_impulse[i];
+      // grid components at the grain (cylindrical: (theta, r, z) of its polar angle)
+      const Vec3 J = to_grid(i, dem.fluid.drag_impulse[i]);
+      const Vec3 v = to_grid(i, p.v[i]), lift = to_grid(i, lift_[i]);
       for (int c = 0; c < 3; ++c) {
-        const double kv = k_grain_[i] * p.v[i][c], kk = k_grain_[i];
-        const double r = -(J[c] / dt_air + lift_[i][c]);
-        for_nodes(i, c, [&](std::size_t f, double w) {
+        const double kv = k_grain_[i] * v[c], kk = k_grain_[i];
+        const double r = -(J[c] / dt_air + lift[c]);
+        for_nodes(i, c, [&](std::size_t f, double w, double V) {
           air_.beta.c[c][f] += kk * w / V;
           air_.beta_ug.c[c][f] += kv * w / V;
           reaction_.c[c][f] += r * w / V;
         });
       }
     }
-    Vec3 given{};
-    for (int c = 0; c < 3; ++c) {
-      for (std::size_t k = 0; k < reaction_.c[c].size(); ++k) {
-        air_.force.c[c][k] = reaction_.c[c][k];
-        given[c] += reaction_.c[c][k] * V * dt_air;
-      }
-    }
-    totals_.to_air += given;
+    air_.force = reaction_;
+    totals_.to_air += dt_air * volume_integral(reaction_);
   }
-  for (std::size_t i = 0; i < n; ++i) totals_.to_grains += dt_air * lift_[i];
+  for (std::size_t i = 0; i < n; ++i) totals_.to_grains += dt_air * to_grid(i, lift_[i]);
   dem.fluid.reset_impulse();
   const auto t1 = clock::now();
   // 5. the air step
   const AirStepInfo info = air_.step(dt_air, dem.effective_gravity(dem.time + dt_air));
   const auto t2 = clock::now();
   if (settings_.two_way) {
-    Vec3 E{};
-    for (int c = 0; c < 3; ++c)
-      for (double v : air_.last_drag().c[c]) E[c] += v * V * dt_air;
+    const Vec3 E = dt_air * volume_integral(air_.last_drag());
     totals_.to_air += E;
     totals_.pending = E;
   }

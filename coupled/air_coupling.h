@@ -9,10 +9,17 @@
 //    (granular/fluid_load.h); the air step carries beta (u_g - u) implicitly, and the difference
 //    between the impulse the DEM actually delivered and the air's implicit estimate is given to the
 //    air at the next step, so the exchanged momentum balances to round-off;
-//  - the air steps every K DEM steps (the caller runs dem.run(K) between air steps).
+//  - the air steps every K DEM steps (the caller runs dem.run(K) between air steps);
+//  - on the cylindrical grid (sector, annulus) each grain sits at (theta, r, z) = (atan2(y, x)
+//    wrapped into the periodic range, sqrt(x^2 + y^2), z); Psi is the same Gaussian in physical
+//    distance (arc length r dtheta along theta), normalized per direction on the nodes; the weights
+//    are divided by each node's own control volume r dtheta dr dz, so that the solid volume and
+//    the exchanged momentum stay exact; vectors are converted between Cartesian and (theta, r, z)
+//    components with the grain's own polar angle (air_grid.h).
 // Forces follow "model A" (Zhou et al. 2010): the grains feel -V_p grad p (which contains buoyancy
 // through the hydrostatic part of p) plus drag and lifts; the air feels -phi grad p plus the
 // reactions of drag and lifts.
+#include <array>
 #include <vector>
 
 #include "coupled/air_forces.h"
@@ -33,6 +40,8 @@ struct AirCouplingSettings {
   int interval = 1;        // K: DEM steps per air step
 };
 
+// Totals in grid components (Cartesian for the slab; for the cylindrical grid each grain's share in
+// the (theta, r, z) components of its own position, which the Psi weights conserve exactly).
 struct AirCouplingTotals {
   Vec3 to_air{};    // momentum given to the air by the coupling (N s), all steps
   Vec3 to_grains{}; // drag impulses the DEM delivered plus lift impulses (N s)
@@ -71,11 +80,17 @@ private:
   template <class F> void for_nodes(std::size_t i, int c, F&& f) const; // c = -1: cell centres
   void compute_air_fraction(const Particles& p);
   void compute_loads(DemSystem& dem, bool before_step);
+  // grid components (cylindrical: theta, r, z at grain i's polar angle) <-> Cartesian
+  Vec3 to_grid(std::size_t i, const Vec3& v) const;
+  Vec3 to_cartesian(std::size_t i, const Vec3& v) const;
+  // sum over the velocity nodes of f V (control volumes with the metric)
+  Vec3 volume_integral(const FaceFields& f) const;
 
   AirSolver air_;
   AirCouplingSettings settings_;
   double kernel_width_ = 0;
   std::vector<Stencil1D> stencils_;
+  std::vector<std::array<double, 2>> basis_; // (cos, sin) of each grain's polar angle
   std::vector<double> phi_grain_, k_grain_;
   std::vector<Vec3> lift_, torque_new_;
   FaceFields reaction_;

@@ -37,7 +37,8 @@ struct Stencil {
   bool dirichlet[6]; // open side: dp = 0 on the face, half a cell away
   std::size_t face[6];
   int comp[6];
-  double inv_h2[6];
+  double geometry[6]; // face area / distance between the centres (m): the metric of the flux
+  double volume;      // cell volume: the row is the equation times the volume (symmetric)
 };
 } // namespace
 
@@ -68,6 +69,7 @@ PressurePoisson::PressurePoisson(const AirGrid& g)
         const int q[3] = {i, j, k};
         Stencil& st = m.stencil[g.cell_index(i, j, k)];
         st.row = g.cell_index(i, j, k);
+        st.volume = g.volume(-1, j);
         dsp.add(st.row, st.row);
         for (int d = 0; d < 3; ++d)
           for (int s = 0; s < 2; ++s) {
@@ -78,7 +80,10 @@ PressurePoisson::PressurePoisson(const AirGrid& g)
             int f[3] = {q[0], q[1], q[2]};
             f[d] = q[d] + s;
             st.comp[e] = d;
-            st.inv_h2[e] = 1.0 / (g.h[d] * g.h[d]);
+            // finite volumes: flux a (dp_nb - dp) A / dist through the face, A and dist with the
+            // metric of air_grid.h (cylindrical: theta faces dr dz / (r dtheta), r faces
+            // r_f dtheta dz / dr, z faces r dr dtheta / dz; cartesian: h^2 / h)
+            st.geometry[e] = g.face_area(-1, j, d, s) / g.step_length(d, g.radius(-1, j));
             st.link[e] = st.dirichlet[e] = false;
             if (g.periodic(d)) {
               r[d] = (r[d] + g.n[d]) % g.n[d];
@@ -110,7 +115,7 @@ int PressurePoisson::solve(const FaceFields& a, const std::vector<double>& rhs,
   for (const Stencil& st : m.stencil) {
     double diag = 0;
     for (int e = 0; e < 6; ++e) {
-      const double c = a.c[st.comp[e]][st.face[e]] * st.inv_h2[e];
+      const double c = a.c[st.comp[e]][st.face[e]] * st.geometry[e];
       if (st.link[e]) {
         diag += c;
         m.matrix.add(st.row, st.nb[e], -c);
@@ -133,7 +138,7 @@ int PressurePoisson::solve(const FaceFields& a, const std::vector<double>& rhs,
     m.matrix.set(0, 0, 1.0);
   }
   m.matrix.compress(dealii::VectorOperation::insert);
-  for (std::size_t i = 0; i < n; ++i) m.b[i] = rhs[i];
+  for (std::size_t i = 0; i < n; ++i) m.b[i] = rhs[i] * m.stencil[i].volume;
   if (m.pinned) m.b[0] = 0;
   m.b.compress(dealii::VectorOperation::insert);
   if (dp.size() != n) dp.assign(n, 0.0);

@@ -1,9 +1,12 @@
 #pragma once
 // The pressure-correction equation of the air step, -div(a grad dp) = rhs on the cell centres of
 // an AirGrid (7-point stencil, face coefficients a >= 0, Dirichlet dp = 0 on open sides, no flux
-// through walls, periodic wrap), solved by conjugate gradients preconditioned with algebraic
-// multigrid (Trilinos ML through deal.II's TrilinosWrappers). A closed or fully periodic grid
-// pins one cell (a consistent right-hand side then gives the solution up to the constant).
+// through walls, periodic wrap; finite volumes with the grid's metric, so the same matrix serves
+// the cartesian slab and the cylindrical sector/annulus: each row is the cell's flux balance sum_f
+// a_f A_f (dp - dp_nb)/dist_f = V rhs, symmetric), solved by conjugate gradients preconditioned
+// with algebraic multigrid (Trilinos ML through deal.II's TrilinosWrappers). A closed or fully
+// periodic grid pins one cell (a consistent right-hand side then gives the solution up to the
+// constant).
 #include <memory>
 #include <vector>
 

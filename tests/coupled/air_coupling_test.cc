@@ -177,6 +177,68 @@ TEST(AirCoupling, ExchangedMomentumBalancesToRoundOff) {
                                      err_ledger / scale, 0.0, 1e-10, "momentum conservation");
 }
 
+TEST(AirCoupling, TotalMomentumOfAirAndGrainsChangesOnlyByTheExternalForce) {
+  // a fully periodic box of air and 40 grains (gravity off), driven by a mean pressure gradient G
+  // whose impulse V_box G t is the only external one; all forces on: drag, -V_p grad p against
+  // -phi grad p, lifts, air torque. The air's discrete momentum is the BDF2 one
+  // (AirSolver::bdf_momentum); the conservative form (flux-form convection and viscosity,
+  // d(phi u)/dt, the pressure pair on the same Psi face weights) makes the total exact.
+  DemSystem dem(free_grains(false));
+  dem.settings.dt = 2e-5;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1), V(-1, 1);
+  const double L = 2e-3;
+  for (int i = 0; i < 40; ++i)
+    dem.particles.add(i, {L * U(rng), L * U(rng), L * U(rng)}, d / 2, rho_p,
+                      {V(rng), V(rng), V(rng)}, {3e3 * V(rng), 3e3 * V(rng), 3e3 * V(rng)});
+  dem.setup();
+  AirCouplingSettings cs;
+  cs.drag = DragModel::gidaspow;
+  cs.pressure_gradient = true;
+  cs.saffman_lift = cs.magnus_lift = cs.air_torque = true;
+  cs.interval = 5;
+  AirProperties props;
+  props.smagorinsky = 0.17; // the eddy viscosity is inside the conservative viscous flux too
+  AirCoupling air(periodic_box(4, L / 4), props, cs);
+  const Vec3 G{300.0, -200.0, 500.0}; // Pa/m
+  air.air().driving_gradient = G;
+  air.initialize(dem);
+  const Vec3 p0 = dem.momentum(), q0 = air.air().bdf_momentum();
+  const int steps = 200;
+  const double dt_air = cs.interval * dem.settings.dt;
+  for (int k = 0; k < steps; ++k) {
+    air.step(dem, dt_air);
+    dem.run(cs.interval);
+  }
+  Vec3 J_last{};
+  for (const Vec3& j : dem.fluid.drag_impulse) J_last += j;
+  const Vec3 external = steps * dt_air * (L * L * L) * G;
+  const Vec3 dP = dem.momentum() - p0, dQ = air.air().bdf_momentum() - q0;
+  // the exchange not balanced yet: the air's implicit drag of the last step (pending) and the drag
+  // the grains received since (J_last) cancel at the next air step
+  const Vec3 open = air.totals().pending + J_last;
+  double scale = 0, err = 0, err_plain = 0;
+  const Vec3 dQ_plain = air.air().momentum() - q0;
+  for (int c = 0; c < 3; ++c) {
+    scale = std::max({scale, std::abs(external[c]), std::abs(dP[c]), std::abs(dQ[c])});
+    err = std::max(err, std::abs(dP[c] + dQ[c] - external[c] - open[c]));
+    err_plain = std::max(err_plain, std::abs(dP[c] + dQ_plain[c] - external[c] - open[c]));
+  }
+  double min_phi = 1;
+  for (double f : air.air().phi_cell) min_phi = std::min(min_phi, f);
+  ASSERT_GT(min_phi, props.min_air_fraction); // the floor on phi would break the pressure pair
+  // round-off: sums of ~1e4 terms, momentum solves to 1e-12 of rho phi u/dt, pressure to 1e-10
+  EXPECT_LT(err / scale, 1e-10);
+  airgrain::testing::report_measured(
+      "periodic box, |d(air + grain momentum) - external impulse| / momentum scale (200 air steps)",
+      err / scale, 0.0, 1e-10, "momentum conservation (BDF2 air momentum)");
+  // the plain sum of rho phi u V differs from the BDF2 momentum by 0.5 (M^n - M^(n-1)) minus the
+  // start-up term: reported, not a conservation law of the scheme
+  airgrain::testing::report_measured("periodic box, same with the plain air momentum sum",
+                                     err_plain / scale, 0.0, 1.0,
+                                     "BDF2 differs by 0.5 dM (documented)");
+}
+
 TEST(AirCoupling, BedAtRestWithAirAtRestStaysAtRest) {
   // a simple cubic column of touching soft beads on the floor of a slab (x periodic, walls across
   // y, open top), gravity on: the air fraction 0.48 in the bed, 1 above
