@@ -106,9 +106,10 @@ TEST(AxisymmetricFlow, SphereDragAtModerateReynoldsMatchesCliftGraceWeber) {
                 r.n_cells, r.n_dofs, r.newton_iterations, r.linear_iterations, r.direct_solves,
                 r.wall_seconds);
     const double cd = drag_coefficient(r), ref = clift_grace_weber_drag_coefficient(re);
-    // 3 %: the tolerance. The correlation reproduces the recommended standard drag
-    // curve of Clift et al. (their Table 5.2, 0.01 < Re <= 20) within its stated few-percent
-    // deviation; the box of half-width 30 d keeps the wall effect below 0.5 % (BoxLargeEnough).
+    // 3 %: the tolerance. The correlation is Clift et al.'s fit of their recommended
+    // standard drag curve (Table 5.2, 0.01 < Re <= 20; Schiller-Naumann, stated to +-5 %, would
+    // be 4 % off at Re 20); the box of half-width 30 d keeps the wall effect below 0.5 %
+    // (BoxLargeEnough).
     report_measured("flow_sphere_cd_re_" + std::to_string(int(re)), cd, ref, 0.03 * ref,
                     "Clift, Grace & Weber 1978 Table 5.2");
     EXPECT_NEAR(cd / ref, 1.0, 0.03) << "Re " << re;
