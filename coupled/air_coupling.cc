@@ -1,5 +1,7 @@
 #include "coupled/air_coupling.h"
 
+#include "coupled/added_mass.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -139,11 +141,27 @@ void AirCoupling::compute_air_fraction(const Particles& p) {
 
 void AirCoupling::initialize(DemSystem& dem) {
   dem.fluid.resize(dem.particles.n_local());
+  if (settings_.added_mass) {
+    // the explicit added mass is stable below the grain's own mass (coupled/added_mass.h)
+    const Particles& p = dem.particles;
+    const double cm = air_forces::added_mass_coefficient(air_.properties().min_air_fraction);
+    for (std::size_t i = 0; i < p.n_local(); ++i) {
+      const double vp = 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
+      if (cm * air_.properties().density * vp >= p.mass[i])
+        throw std::invalid_argument(
+            "air coupling: added mass C_m rho_a V_p = " +
+            std::to_string(cm * air_.properties().density * vp) + " kg of grain " +
+            std::to_string(p.id[i]) + " reaches its mass " + std::to_string(p.mass[i]) +
+            " kg: the explicit added mass needs rho_p / rho_a > C_m = " + std::to_string(cm));
+    }
+    dem.fluid.enable_added_mass();
+  }
   build_stencils(dem.particles);
   compute_air_fraction(dem.particles);
   air_.reset_air_fraction_history();
   compute_loads(dem, true);
   compute_loads(dem, false);
+  added_mass_history_ = settings_.added_mass;
   initialized_ = true;
 }
 
@@ -155,6 +173,9 @@ void AirCoupling::resume(DemSystem& dem, const AirSolverState& state,
   compute_air_fraction(dem.particles); // phi at the grains; the grid fields come from the state
   air_.set_state(state);
   totals_ = totals;
+  if (settings_.added_mass && !dem.fluid.added_mass_active())
+    throw std::invalid_argument("air coupling: the checkpoint holds no added-mass history");
+  added_mass_history_ = settings_.added_mass;
   initialized_ = true;
 }
 
@@ -190,6 +211,19 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
       const Vec3 ua = interpolate(i, air_.u);
       const Vec3 w = ua - p.v[i];
       k_grain_[i] = air_forces::drag_k(settings_.drag, rho, mu, phi_grain_[i], norm(w), d);
+      if (settings_.added_mass) {
+        // Du/Dt along the grain path and dv/dt over the last air step (coupled/added_mass.h)
+        FluidLoad& fl = dem.fluid;
+        Vec3 f_am{};
+        if (added_mass_history_ && dt_air_ > 0)
+          f_am = air_forces::added_mass_force(rho, M_PI * d * d * d / 6, phi_grain_[i],
+                                              (ua - fl.fluid_velocity_before[i]) / dt_air_,
+                                              (p.v[i] - fl.grain_velocity_before[i]) / dt_air_);
+        fl.fluid_velocity_before[i] = ua;
+        fl.grain_velocity_before[i] = p.v[i];
+        fl.added_mass[i] = f_am;
+        lift_[i] += f_am; // acts on the grain through the coming interval, reaction on the air
+      }
       Vec3 torque{};
       if (need_vorticity) {
         Vec3 curl{};
@@ -245,6 +279,7 @@ AirStepInfo AirCoupling::step(DemSystem& dem, double dt_air) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   if (!initialized_) initialize(dem);
+  dt_air_ = dt_air;
   Particles& p = dem.particles;
   const std::size_t n = p.n_local();
   const AirGrid& g = air_.grid();

@@ -36,6 +36,7 @@ struct AirCouplingSettings {
   bool magnus_lift = false;
   bool air_torque = false;
   bool buoyancy = false;   // -V_p rho_a g_eff, only without the pressure-gradient force
+  bool added_mass = false; // C_m rho_a V_p (Du/Dt - dv/dt), explicit (coupled/added_mass.h)
   double kernel_width = 0; // m, Gaussian width of Psi; 0: half the largest cell size
   int interval = 1;        // K: DEM steps per air step
 };
@@ -98,6 +99,8 @@ private:
   TimerTable* timers_ = nullptr;
   int t_air_ = -1, t_coupling_ = -1;
   bool initialized_ = false;
+  double dt_air_ = 0;               // the air step of the step in progress
+  bool added_mass_history_ = false; // the fluid load holds the velocities of the last air step
 };
 
 } // namespace airgrain

@@ -27,10 +27,12 @@ void AirParameters::declare(dealii::ParameterHandler& prm) {
                     "phi = 0.8, Wen-Yu above), Di Felice (1994)");
   prm.declare_entry("forces", "drag, pressure gradient",
                     Patterns::List(Patterns::Selection("drag|pressure gradient|saffman lift|"
-                                                       "magnus lift|air torque|buoyancy"),
-                                   1, 6),
+                                                       "magnus lift|air torque|buoyancy|"
+                                                       "added mass"),
+                                   1, 7),
                     "Air-grain forces of Eq. (10) acting (buoyancy only without the pressure "
-                    "gradient force, which contains it)");
+                    "gradient force, which contains it; added mass C_m rho_a V_p (Du/Dt - dv/dt) "
+                    "with Zuber's C_m, explicit per air step, off by default as in the paper)");
   prm.declare_entry("coupling", "two way", Patterns::Selection("one way|two way"),
                     "two way: the grains act back on the air (momentum conserved)");
   prm.declare_entry("coupling interval", "10", Patterns::Integer(1),
@@ -66,6 +68,7 @@ void AirParameters::parse(dealii::ParameterHandler& prm, const std::string& f) {
   coupling.magnus_lift = has("magnus lift");
   coupling.air_torque = has("air torque");
   coupling.buoyancy = has("buoyancy");
+  coupling.added_mass = has("added mass");
   coupling.two_way = prm.get("coupling") == "two way";
   coupling.interval = prm.get_integer("coupling interval");
   coupling.kernel_width = prm.get_double("kernel width");

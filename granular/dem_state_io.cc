@@ -101,6 +101,11 @@ void write_checkpoint_state(Hdf5File& f, const DemSystem& sys) {
     f.write("/fluid/drag_k", local(sys.fluid.drag_k, n));
     f.write("/fluid/u_fluid", local(sys.fluid.u_fluid, n));
     f.write("/fluid/drag_impulse", local(sys.fluid.drag_impulse, n));
+    if (sys.fluid.added_mass_active()) {
+      f.write("/fluid/fluid_velocity_before", local(sys.fluid.fluid_velocity_before, n));
+      f.write("/fluid/grain_velocity_before", local(sys.fluid.grain_velocity_before, n));
+      f.write("/fluid/added_mass", local(sys.fluid.added_mass, n));
+    }
   }
 }
 
@@ -159,9 +164,17 @@ void read_checkpoint_state(const Hdf5File& f, DemSystem& sys) {
     fl.drag_k = f.read_doubles("/fluid/drag_k");
     fl.u_fluid = f.read_vec3("/fluid/u_fluid");
     fl.drag_impulse = f.read_vec3("/fluid/drag_impulse");
+    if (f.has("/fluid/added_mass")) {
+      fl.fluid_velocity_before = f.read_vec3("/fluid/fluid_velocity_before");
+      fl.grain_velocity_before = f.read_vec3("/fluid/grain_velocity_before");
+      fl.added_mass = f.read_vec3("/fluid/added_mass");
+    }
     const std::size_t n = id.size();
+    const bool am = fl.added_mass_active();
     if (fl.force.size() != n || fl.torque.size() != n || fl.drag_k.size() != n ||
-        fl.u_fluid.size() != n || fl.drag_impulse.size() != n)
+        fl.u_fluid.size() != n || fl.drag_impulse.size() != n ||
+        (am && (fl.fluid_velocity_before.size() != n || fl.grain_velocity_before.size() != n ||
+                fl.added_mass.size() != n)))
       throw std::runtime_error("checkpoint: /fluid datasets differ in length from /id");
   }
 }

@@ -21,8 +21,13 @@ struct FluidLoad {
   std::vector<double> drag_k; // N s/m, drag coefficient k_i of F_d = k_i (u_i - v_i)
   std::vector<Vec3> u_fluid;  // m/s, fluid velocity seen by grain i
   std::vector<Vec3> drag_impulse; // N s, drag impulse delivered to grain i since the last reset
+  // Added mass (sized only when a fluid solver models it): the fluid and the grain velocity at the
+  // grain when the load was last computed (backward differences of the next one), and the
+  // added-mass part of `force` (its reaction goes back to the fluid).
+  std::vector<Vec3> fluid_velocity_before, grain_velocity_before, added_mass;
 
   bool active() const { return !force.empty(); }
+  bool added_mass_active() const { return !added_mass.empty(); }
   // Sizes every array for n owned grains and zeroes them.
   void resize(std::size_t n) {
     force.assign(n, Vec3{});
@@ -30,6 +35,12 @@ struct FluidLoad {
     drag_k.assign(n, 0.0);
     u_fluid.assign(n, Vec3{});
     drag_impulse.assign(n, Vec3{});
+  }
+  // Sizes the added-mass arrays like the others (call after resize) and zeroes them.
+  void enable_added_mass() {
+    fluid_velocity_before.assign(force.size(), Vec3{});
+    grain_velocity_before.assign(force.size(), Vec3{});
+    added_mass.assign(force.size(), Vec3{});
   }
   void clear() { *this = FluidLoad{}; }
   // Follows a reordering of the grains (Particles::permute with the same order).
@@ -40,6 +51,11 @@ struct FluidLoad {
     permute_array(drag_k, order);
     permute_array(u_fluid, order);
     permute_array(drag_impulse, order);
+    if (added_mass_active()) {
+      permute_array(fluid_velocity_before, order);
+      permute_array(grain_velocity_before, order);
+      permute_array(added_mass, order);
+    }
   }
   void reset_impulse() {
     for (auto& j : drag_impulse) j = Vec3{};
