@@ -7,16 +7,18 @@ add_library(airgrain_meshfree STATIC
   periodic_array.cc
   kd_tree.cc
   node_cloud.cc
+  trilinos_solver.cc
   vms_flow.cc)
 # UMFPACK (SuiteSparse) for the sparse LU: libsuitesparse-dev comes with libdeal.ii-dev.
 find_library(AIRGRAIN_UMFPACK_LIBRARY NAMES umfpack REQUIRED)
 find_path(AIRGRAIN_UMFPACK_INCLUDE umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 target_include_directories(airgrain_meshfree SYSTEM PUBLIC ${AIRGRAIN_UMFPACK_INCLUDE})
-target_link_libraries(airgrain_meshfree PUBLIC Eigen3::Eigen ${AIRGRAIN_UMFPACK_LIBRARY})
+# deal.II (Trilinos wrappers, MPI) comes with airgrain_core's include directories and link interface
+target_link_libraries(airgrain_meshfree PUBLIC Eigen3::Eigen ${AIRGRAIN_UMFPACK_LIBRARY} airgrain_core)
 
-# the study driver uses core/ (parameters, run directory, CSV)
+# the study driver uses core/ (parameters, run directory, CSV) and analysis/ (PNG plots)
 add_library(airgrain_meshfree_app STATIC study_run.cc)
-target_link_libraries(airgrain_meshfree_app PUBLIC airgrain_meshfree airgrain_core)
+target_link_libraries(airgrain_meshfree_app PUBLIC airgrain_meshfree airgrain_core airgrain_analysis)
 
 add_executable(airgrain-meshfree main.cc)
 target_link_libraries(airgrain-meshfree PRIVATE airgrain_meshfree_app)

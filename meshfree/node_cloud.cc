@@ -132,6 +132,8 @@ NodeCloud<dim> generate_nodes(const CloudSettings<dim>& settings,
     cloud.area.push_back(area);
   };
   GrainLocator<dim> locate(cloud, grains);
+  const double layer = settings.layer_spacing * h;
+  const double lattice_gap = settings.surface_layers * layer + 0.5 * h;
 
   // lattice: periodic axes at (i + 1/2) h_a, bounded axes at i h_a (i = 0 and n are the planes)
   std::array<int, dim> n{};
@@ -188,7 +190,7 @@ NodeCloud<dim> generate_nodes(const CloudSettings<dim>& settings,
     }
     x += jitter;
     wrap(settings, x);
-    if (locate.surface_distance(x) < 0.5 * h) continue;
+    if (locate.surface_distance(x) < lattice_gap) continue;
     add(x, NodeKind::pore, -1, Point<dim>::Zero(), 0.0);
   }
 
@@ -207,6 +209,18 @@ NodeCloud<dim> generate_nodes(const CloudSettings<dim>& settings,
           outside = false;
       if (!outside || locate.surface_distance(x, static_cast<int>(g)) < 0) continue;
       add(x, NodeKind::grain_surface, static_cast<int>(g), d, measure / m);
+      for (int l = 1; l <= settings.surface_layers; ++l) {
+        Point<dim> y = grains[g].centre + (r + l * layer) * d;
+        wrap(settings, y);
+        bool inside_box = true;
+        for (int a = 0; a < dim; ++a)
+          if (settings.boundary[a] != AxisBoundary::periodic &&
+              (y[a] < 0.5 * h || y[a] > settings.box[a] - 0.5 * h))
+            inside_box = false;
+        // a layer node nearer to another grain than to its own is left to that grain's layers
+        if (!inside_box || locate.surface_distance(y, static_cast<int>(g)) < l * layer) continue;
+        add(y, NodeKind::pore, -1, Point<dim>::Zero(), 0.0);
+      }
     }
   }
   return cloud;
@@ -247,9 +261,10 @@ void periodic_images(const NodeCloud<dim>& cloud, double margin, std::vector<Poi
   }
 }
 
-template <int dim> void find_neighbours(NodeCloud<dim>& cloud, int k) {
+template <int dim> void find_neighbours(NodeCloud<dim>& cloud, int k, int k_boundary) {
+  if (k_boundary < k) k_boundary = k;
   const double h = cloud.spacing();
-  const double margin = (1.5 * std::pow(double(k), 1.0 / dim) + 1.0) * h;
+  const double margin = (1.5 * std::pow(double(k_boundary), 1.0 / dim) + 1.0) * h;
   std::vector<Point<dim>> points;
   std::vector<int> owner;
   periodic_images(cloud, margin, points, owner);
@@ -259,7 +274,8 @@ template <int dim> void find_neighbours(NodeCloud<dim>& cloud, int k) {
   std::vector<int> idx;
   std::vector<double> d2;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    tree.nearest(cloud.x[i], k, idx, d2);
+    const int ki = cloud.kind[i] == NodeKind::pore ? k : k_boundary;
+    tree.nearest(cloud.x[i], ki, idx, d2);
     auto& nb = cloud.neighbours[i];
     auto& off = cloud.offsets[i];
     nb.push_back(static_cast<int>(i));
@@ -269,9 +285,9 @@ template <int dim> void find_neighbours(NodeCloud<dim>& cloud, int k) {
       nb.push_back(owner[j]);
       off.push_back(points[j] - cloud.x[i]);
     }
-    if (static_cast<int>(nb.size()) > k) {
-      nb.resize(k);
-      off.resize(k);
+    if (static_cast<int>(nb.size()) > ki) {
+      nb.resize(ki);
+      off.resize(ki);
     }
   }
 }
@@ -280,11 +296,11 @@ template struct NodeCloud<2>;
 template struct NodeCloud<3>;
 template NodeCloud<2> generate_nodes(const CloudSettings<2>&, const std::vector<Grain<2>>&);
 template NodeCloud<3> generate_nodes(const CloudSettings<3>&, const std::vector<Grain<3>>&);
-template void find_neighbours(NodeCloud<2>&, int);
+template void find_neighbours(NodeCloud<2>&, int, int);
 template void periodic_images(const NodeCloud<2>&, double, std::vector<Point<2>>&,
                               std::vector<int>&);
 template void periodic_images(const NodeCloud<3>&, double, std::vector<Point<3>>&,
                               std::vector<int>&);
-template void find_neighbours(NodeCloud<3>&, int);
+template void find_neighbours(NodeCloud<3>&, int, int);
 
 } // namespace airgrain::meshfree

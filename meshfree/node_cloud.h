@@ -40,6 +40,10 @@ template <int dim> struct CloudSettings {
   std::array<AxisBoundary, dim> boundary{}; // default: periodic
   double spacing = 0.1;                     // m, node spacing h
   double jitter = 0.15;                     // fraction of h
+  // layers of pore nodes along the surface normals of every grain (at r = R + l layer_spacing h,
+  // l = 1..surface_layers); lattice nodes keep (surface_layers layer_spacing + 1/2) h away
+  int surface_layers = 0;
+  double layer_spacing = 0.5;
   unsigned seed = 1;
 };
 
@@ -72,7 +76,8 @@ void periodic_images(const NodeCloud<dim>& cloud, double margin, std::vector<Poi
                      std::vector<int>& owner);
 
 // Finds the `k` nearest nodes of every node with a k-d tree over the nodes and their periodic
-// images (so stencils cross periodic boundaries).
-template <int dim> void find_neighbours(NodeCloud<dim>& cloud, int k);
+// images (so stencils cross periodic boundaries). Nodes on grain surfaces, walls and pressure
+// planes get `k_boundary` neighbours (at least k): their stencils are one-sided.
+template <int dim> void find_neighbours(NodeCloud<dim>& cloud, int k, int k_boundary = 0);
 
 } // namespace airgrain::meshfree

@@ -36,11 +36,13 @@ PeriodicArrayResult periodic_array_drag(const PeriodicArrayCase& c) {
   s.box = Point<3>::Constant(edge);
   s.spacing = 2 * a / c.nodes_per_diameter;
   s.seed = c.seed;
+  s.surface_layers = c.surface_layers;
   std::vector<Grain<3>> grains(1);
   grains[0].centre = Point<3>::Constant(edge / 2);
   grains[0].radius = a;
   auto cloud = generate_nodes(s, grains);
-  find_neighbours(cloud, stencil_size(3, c.order));
+  find_neighbours(cloud, stencil_size(3, c.order),
+                  static_cast<int>(c.boundary_stencil_factor * monomial_count(3, c.order)));
   const auto ops = build_operators(cloud, c.order);
   FlowSettings fs;
   fs.viscosity = mu;
@@ -48,17 +50,33 @@ PeriodicArrayResult periodic_array_drag(const PeriodicArrayCase& c) {
   fs.body_force = {f, 0, 0};
   fs.model = c.reynolds > 0 ? FlowModel::navier_stokes : FlowModel::stokes;
   fs.tolerance = 1e-8;
+  fs.wall_pressure = c.wall_pressure;
+  fs.solver = c.solver;
   PeriodicArrayResult r;
   r.nodes = cloud.size();
   const CloudInterpolator<3> sample(cloud, c.order);
   // flux through x = 0 (between spheres for c < 0.52) on a midpoint grid of the face
-  auto superficial = [&](const VmsFlow<3>& flow) {
+  auto face_flux = [&](const VmsFlow<3>& flow) {
     const int m = static_cast<int>(std::ceil(2 * edge / s.spacing));
     double q = 0;
     for (int i = 0; i < m; ++i)
       for (int j = 0; j < m; ++j)
         q += sample(flow.u[0], Point<3>(0, (i + 0.5) * edge / m, (j + 0.5) * edge / m));
     return q / (m * m);
+  };
+  // superficial velocity as the cell average of u_x (zero in the sphere): for a periodic
+  // incompressible flow it equals the flux through every cross-section; sampled on a regular grid
+  // of spacing h/2 (GMLS interpolation at points in the air)
+  auto volume_average = [&](const VmsFlow<3>& flow) {
+    const int m = static_cast<int>(std::ceil(2 * edge / s.spacing));
+    double q = 0;
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j)
+        for (int k = 0; k < m; ++k) {
+          const Point<3> y((i + 0.5) * edge / m, (j + 0.5) * edge / m, (k + 0.5) * edge / m);
+          if ((y - grains[0].centre).norm() > a) q += sample(flow.u[0], y);
+        }
+    return q / (double(m) * m * m);
   };
   // Stokes drag: U_St = F_St/(6 pi mu a) gives the first density estimate for a target Re
   double rho = 1;
@@ -71,17 +89,8 @@ PeriodicArrayResult periodic_array_drag(const PeriodicArrayCase& c) {
       flow.set_settings(next);
     }
     if (flow.advance() < 0) throw std::runtime_error("periodic array: no convergence");
-    r.superficial_velocity = superficial(flow);
-    {
-      double sum = 0;
-      int count = 0;
-      for (std::size_t i = 0; i < cloud.size(); ++i)
-        if (cloud.kind[i] == NodeKind::pore) {
-          sum += flow.u[0][i];
-          ++count;
-        }
-      r.volume_velocity = sum / count * (1 - c.solid_fraction);
-    }
+    r.face_velocity = face_flux(flow);
+    r.superficial_velocity = volume_average(flow);
     r.reynolds = rho * r.superficial_velocity * 2 * a / mu;
     if (c.reynolds > 0) rho *= c.reynolds / r.reynolds; // fixed point on rho for the target Re
   }
@@ -92,8 +101,9 @@ PeriodicArrayResult periodic_array_drag(const PeriodicArrayCase& c) {
   // pressure-driven array is F = F_traction + f V_sphere (= f V_cell at equilibrium).
   const double v_sphere = 4.0 / 3.0 * M_PI * a * a * a;
   r.drag_factor = (loads.force[0][0] + f * v_sphere) / (6 * M_PI * mu * a * r.superficial_velocity);
-  r.drag_factor_volume_velocity =
-      (loads.force[0][0] + f * v_sphere) / (6 * M_PI * mu * a * r.volume_velocity);
+  r.drag_factor_face_flux =
+      (loads.force[0][0] + f * v_sphere) / (6 * M_PI * mu * a * r.face_velocity);
+  r.drag_factor_momentum = f * std::pow(edge, 3) / (6 * M_PI * mu * a * r.superficial_velocity);
   r.force_balance_error = std::abs(loads.force[0][0] - f * v_air) / (f * v_air);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

@@ -2,11 +2,13 @@
 // Flow through a simple cubic array of fixed spheres: one sphere in a periodic cube driven by a
 // uniform body force f (the mean pressure gradient). Measures the drag factor
 //   K = F / (6 pi mu a U),
-// U the superficial (Darcy) velocity = flux through the face x = 0 over its area, F the traction
+// U the superficial (Darcy) velocity = the cell average of u_x, F the traction
 // force on the sphere plus f V_sphere (the linear part of the pressure); compared with Zick & Homsy
 // (1982, Table 2) and used for the accuracy-vs-cost study (nodes per diameter, stencil order).
 // Dimensionless: a = 1/2, mu = 1, f = 1.
 #include <cstddef>
+
+#include "meshfree/vms_flow.h"
 
 namespace airgrain::meshfree {
 
@@ -16,15 +18,25 @@ struct PeriodicArrayCase {
   int order = 2;
   double reynolds = 0; // 0: Stokes; else rho is chosen so that Re = rho U d / mu (Picard on rho)
   unsigned seed = 1;
+  // near-surface treatment (docs/meshfree.md §4): pore nodes along the sphere normals, wider
+  // one-sided stencils at the surface nodes (boundary_stencil_factor x monomials), and the
+  // surface pressure extrapolated from the pore nodes instead of the normal momentum equation
+  int surface_layers = 1;
+  double boundary_stencil_factor = 3;
+  WallPressure wall_pressure = WallPressure::extrapolation;
+  LinearSolver solver = LinearSolver::direct;
 };
 
 struct PeriodicArrayResult {
   std::size_t nodes = 0;
-  double drag_factor = 0; // K from F = traction + f V_sphere and U from the face flux
-  double drag_factor_volume_velocity = 0; // K with U from the pore-node average (cross-check)
-  double force_balance_error = 0; // |F_traction - f V_air| / (f V_air): momentum conservation
-  double superficial_velocity = 0;
-  double volume_velocity = 0; // mean u over pore nodes times the air fraction (cross-check)
+  // K from F = traction + f V_sphere and U = the cell average of u_x
+  double drag_factor = 0;
+  double drag_factor_face_flux = 0; // K with U from the flux through the face x = 0 (cross-check)
+  // K with F = f V_cell, the exact momentum balance of a periodic cell (cross-check)
+  double drag_factor_momentum = 0;
+  double force_balance_error = 0;  // |F_traction - f V_air| / (f V_air): momentum conservation
+  double superficial_velocity = 0; // cell average of u_x (zero in the sphere)
+  double face_velocity = 0;        // flux through the face x = 0 over its area (cross-check)
   double reynolds = 0;
   double wall_seconds = 0;
 };

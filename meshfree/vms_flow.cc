@@ -1,11 +1,14 @@
 #include "meshfree/vms_flow.h"
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/UmfPackSupport>
+
+#include "meshfree/trilinos_solver.h"
 
 namespace airgrain::meshfree {
 
@@ -29,6 +32,25 @@ VmsFlow<dim>::VmsFlow(const NodeCloud<dim>& cloud, const DifferentialOperators<d
   if (!pressure_node)
     for (int i = 0; i < n && pinned_ < 0; ++i)
       if (cloud.kind[i] == NodeKind::pore) pinned_ = i; // p is defined up to a constant
+  if (settings_.wall_pressure == WallPressure::extrapolation) {
+    wall_extrapolation_.assign(n, {});
+    const int want = stencil_size(dim, ops.order);
+    for (int i = 0; i < n; ++i) {
+      if (cloud.kind[i] != NodeKind::grain_surface && cloud.kind[i] != NodeKind::wall) continue;
+      std::vector<Point<dim>> off;
+      std::vector<int> nb;
+      for (std::size_t j = 1; j < cloud.neighbours[i].size() && int(nb.size()) < want; ++j)
+        if (cloud.kind[cloud.neighbours[i][j]] == NodeKind::pore) {
+          nb.push_back(cloud.neighbours[i][j]);
+          off.push_back(cloud.offsets[i][j]);
+        }
+      if (int(nb.size()) < monomial_count(dim, ops.order) + 1)
+        throw std::runtime_error("VMS flow: too few pore neighbours to extrapolate the wall "
+                                 "pressure (raise the boundary stencil size)");
+      const Eigen::VectorXd w = interpolation_weights<dim>(off, ops.order);
+      for (std::size_t j = 0; j < nb.size(); ++j) wall_extrapolation_[i].emplace_back(nb[j], w[j]);
+    }
+  }
 }
 
 template <int dim> Point<dim> VmsFlow<dim>::boundary_velocity(int i) const {
@@ -132,6 +154,11 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
         t.emplace_back(var(i, c), var(i, c), 1.0);
         b[var(i, c)] = ub[c];
       }
+      if (s.wall_pressure == WallPressure::extrapolation) {
+        t.emplace_back(prow, prow, 1.0);
+        for (const auto& [j, w] : wall_extrapolation_[i]) t.emplace_back(prow, var(j, dim), -w);
+        continue;
+      }
       // normal momentum: n.(grad p - mu Lap u - f) = 0 (wall acceleration neglected)
       for (int c = 0; c < dim; ++c) {
         for (It it(ops_.gradient[c], i); it; ++it)
@@ -174,6 +201,11 @@ template <int dim> int VmsFlow<dim>::advance() {
   const bool linear = s.model == FlowModel::stokes;
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
   Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> krylov;
+  std::unique_ptr<TrilinosKrylov> trilinos;
+  if (s.solver == LinearSolver::trilinos_ilu || s.solver == LinearSolver::trilinos_amg)
+    trilinos = std::make_unique<TrilinosKrylov>(s.solver == LinearSolver::trilinos_ilu
+                                                    ? TrilinosPreconditioner::ilu
+                                                    : TrilinosPreconditioner::amg);
   Eigen::SparseMatrix<double> a_mat;
   Eigen::VectorXd b, x(n * nf);
   int used = -1;
@@ -187,6 +219,8 @@ template <int dim> int VmsFlow<dim>::advance() {
         lu.factorize(a_mat);
         if (lu.info() != Eigen::Success)
           throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
+      } else if (trilinos) {
+        trilinos->compute(a_mat);
       } else {
         krylov.preconditioner().setDroptol(1e-5);
         krylov.preconditioner().setFillfactor(20);
@@ -203,6 +237,8 @@ template <int dim> int VmsFlow<dim>::advance() {
     }
     if (s.solver == LinearSolver::direct)
       x = lu.solve(b);
+    else if (trilinos)
+      trilinos->solve(b, x);
     else
       x = krylov.solveWithGuess(b, x);
     double change = 0, scale = 1e-300;

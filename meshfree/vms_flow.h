@@ -17,7 +17,7 @@
 // motion u = U + omega x (x - X) and the normal momentum equation for p; walls no-slip; pressure
 // planes p = p_in (inlet, axis low side) / p_out (outlet, high side) with du/dn = 0; periodic
 // axes through the stencils. Sparse solves: UMFPACK (SuiteSparse, a deal.II dependency) through
-// Eigen, or Eigen's BiCGSTAB + ILUT.
+// Eigen, Eigen's BiCGSTAB + ILUT, or Trilinos GMRES (Ifpack ILU or ML AMG).
 #include <array>
 #include <vector>
 
@@ -28,8 +28,15 @@
 
 namespace airgrain::meshfree {
 
-enum class LinearSolver { direct, bicgstab_ilut };
+// direct: UMFPACK LU; bicgstab_ilut: Eigen BiCGSTAB + ILUT; trilinos_ilu / trilinos_amg: GMRES
+// with Ifpack ILU(2) / ML AMG on the monolithic system (meshfree/trilinos_solver.h)
+enum class LinearSolver { direct, bicgstab_ilut, trilinos_ilu, trilinos_amg };
 enum class FlowModel { stokes, navier_stokes };
+// Pressure equation at no-slip nodes (grain surfaces, walls):
+//  normal_momentum: n.(grad p - mu Lap u - f) = 0 with the node's one-sided stencil;
+//  extrapolation:   p = the order-m GMLS fit of the pore-node pressures around it (no pressure
+//                   boundary condition, as in equal-order finite elements).
+enum class WallPressure { normal_momentum, extrapolation };
 
 struct FlowSettings {
   double density = 1.2;                      // kg/m^3 (air, Table II)
@@ -43,6 +50,7 @@ struct FlowSettings {
   int max_iterations = 40;
   double tolerance = 1e-9; // Picard: max |du| / max |u|
   LinearSolver solver = LinearSolver::direct;
+  WallPressure wall_pressure = WallPressure::normal_momentum;
 };
 
 template <int dim> class VmsFlow {
@@ -83,6 +91,8 @@ private:
   std::array<Eigen::VectorXd, dim> residual_; // r_h (momentum residual without grad p)
   SparseRows div_grad_;                       // sum_c G_c G_c: the wide Laplacian
   int pinned_ = -1;
+  // extrapolation rows of the wall pressure: pore neighbours and their weights
+  std::vector<std::vector<std::pair<int, double>>> wall_extrapolation_;
 };
 
 } // namespace airgrain::meshfree
