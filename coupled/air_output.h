@@ -1,6 +1,8 @@
 #pragma once
 // Air fields for ParaView: one HDF5 file per snapshot (cell-centred gauge pressure, air fraction,
-// velocity) and an XDMF time series on the 3D co-rectilinear grid of the air cells.
+// velocity in Cartesian components) and an XDMF time series on the grid of the air cells: 3D
+// co-rectilinear for the slab, curvilinear (3DSMesh, corners stored in each snapshot) for the
+// cylindrical grid of the sector and the annulus.
 #include <string>
 #include <vector>
 

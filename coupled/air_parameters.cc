@@ -80,22 +80,30 @@ void AirParameters::parse(dealii::ParameterHandler& prm, const std::string& f) {
   if (cell_size <= 0) throw InputError(f, "Air/cell size", "0", "a positive size in m");
 }
 
-AirGrid AirParameters::slab_grid(const CellParameters& c, const std::string& f) const {
-  if (c.geometry != CellGeometry::slab)
-    throw InputError(f, "Cell/geometry", c.geometry == CellGeometry::annulus ? "annulus" : "sector",
-                     "slab (the cylindrical air grid for the annulus and sector is not available "
-                     "in this version)");
+AirGrid AirParameters::grid(const CellParameters& c, const std::string& f) const {
   AirGrid g;
   const double H = height > 0 ? height : c.outer_height;
-  const double L[3] = {c.slab_length, c.gap, H};
+  const bool slab = c.geometry == CellGeometry::slab;
+  if (!slab) {
+    // (theta, r, z): theta periodic over the sector angle (the DEM's rotational periodicity,
+    // polar angle in [0, Theta)) or the full circle, walls at the two cylinders
+    g.coordinates = AirCoordinates::cylindrical;
+    g.origin = {0, c.inner_radius, 0};
+  }
+  const double theta =
+      c.geometry == CellGeometry::sector ? c.sector_angle_deg * M_PI / 180.0 : 2 * M_PI;
+  const double r_mean = c.inner_radius + 0.5 * c.gap;
+  // extent per direction (theta in rad) and its physical length (the circumference at r_mean)
+  const double L[3] = {slab ? c.slab_length : theta, c.gap, H};
+  const double Lphys[3] = {slab ? c.slab_length : theta * r_mean, c.gap, H};
   for (int d = 0; d < 3; ++d) {
-    g.n[d] = std::max(d == 1 ? 3 : 1, int(std::lround(L[d] / cell_size)));
+    g.n[d] = std::max(d == 1 ? 3 : 1, int(std::lround(Lphys[d] / cell_size)));
     g.h[d] = L[d] / g.n[d];
   }
   g.side = {{{AirBoundary::periodic, AirBoundary::periodic},
              {AirBoundary::wall, AirBoundary::wall},
              {AirBoundary::wall, AirBoundary::open}}};
-  const double hmin = std::min({g.h[0], g.h[1], g.h[2]});
+  const double hmin = std::min({g.step_length(0, g.radius(-1, 0)), g.h[1], g.h[2]});
   if (coupling.kernel_width > 3.5 * hmin)
     throw InputError(f, "Air/kernel width", std::to_string(coupling.kernel_width),
                      "at most 3.5 of the smallest cell size (" + std::to_string(3.5 * hmin) +

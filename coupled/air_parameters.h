@@ -24,9 +24,15 @@ struct AirParameters {
   static void declare(dealii::ParameterHandler& prm);
   // Reads the subsection (the caller has entered no subsection); throws InputError naming `file`.
   void parse(dealii::ParameterHandler& prm, const std::string& file);
-  // The slab's grid: x periodic over the slab length, walls across the gap and at the floor, open
-  // top. Throws InputError for other geometries.
-  AirGrid slab_grid(const CellParameters& cell, const std::string& file) const;
+  // The air grid of the cell: the slab's (x periodic over the slab length, walls across the gap)
+  // or, for the sector and the annulus, the cylindrical (theta, r, z) grid (theta periodic over
+  // the sector angle or 2 pi, walls at the cylinders); the floor a wall and the top open in both.
+  // Throws InputError for a kernel width the grid cannot hold.
+  AirGrid grid(const CellParameters& cell, const std::string& file) const;
+  // Former name, kept for the callers in cell_parameters.cc and cell_run.cc (same grid).
+  AirGrid slab_grid(const CellParameters& cell, const std::string& file) const {
+    return grid(cell, file);
+  }
 };
 
 } // namespace airgrain
