@@ -135,3 +135,152 @@ TEST(AirCylindrical, AzimuthallyDrivenFlowConvergesAtSecondOrder) {
   airgrain::testing::report_measured("azimuthal flow, order of the radial pressure error (16->32)",
                                      p_order, 2.0, 0.5, "centrifugal balance");
 }
+
+namespace {
+const double d_grain = 330e-6, rho_p = 2500;
+
+DemSettings free_grains() {
+  DemSettings s;
+  s.dt = 2e-5;
+  s.gravity_on = false;
+  s.grain_contacts = false;
+  return s;
+}
+
+// a sector of 0.4 rad between r = 5 and 7 mm, z periodic over 2 mm, cells of ~0.5 mm
+AirGrid sector_grid() {
+  AirGrid g;
+  g.coordinates = AirCoordinates::cylindrical;
+  g.n = {5, 4, 4};
+  g.h = {0.4 / 5, 0.5e-3, 0.5e-3};
+  g.origin = {0, 5e-3, 0};
+  g.side = {{{AirBoundary::periodic, AirBoundary::periodic},
+             {AirBoundary::wall, AirBoundary::wall},
+             {AirBoundary::periodic, AirBoundary::periodic}}};
+  return g;
+}
+
+// sum over the nodes of component c (c = -1: cells) of (1 - phi) V
+double solid_volume(const AirSolver& s, int c) {
+  const AirGrid& g = s.grid();
+  const auto m = c < 0 ? g.n : g.dims(c);
+  double v = 0;
+  for (int k = 0; k < m[2]; ++k)
+    for (int j = 0; j < m[1]; ++j)
+      for (int i = 0; i < m[0]; ++i) {
+        const double phi =
+            c < 0 ? s.phi_cell[g.cell_index(i, j, k)] : s.phi_face.c[c][g.face_index(c, i, j, k)];
+        v += (1 - phi) * g.volume(c, j);
+      }
+  return v;
+}
+} // namespace
+
+TEST(AirCylindrical, PsiOnTheSectorKeepsSolidVolumeAndExchangedMomentumExact) {
+  DemSystem dem(free_grains());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0, 1), V(-1, 1);
+  double solid = 0;
+  for (int i = 0; i < 30; ++i) {
+    const double th = 0.05 + 0.3 * U(rng), r = 5.4e-3 + 1.2e-3 * U(rng), z = 2e-3 * U(rng);
+    dem.particles.add(i, {r * std::cos(th), r * std::sin(th), z}, d_grain / 2, rho_p,
+                      {0.3 * V(rng), 0.3 * V(rng), 0.3 * V(rng)},
+                      {3e3 * V(rng), 3e3 * V(rng), 3e3 * V(rng)});
+    solid += M_PI / 6 * std::pow(d_grain, 3);
+  }
+  dem.setup();
+  AirCouplingSettings cs;
+  cs.drag = DragModel::wen_yu;
+  cs.saffman_lift = cs.magnus_lift = cs.air_torque = true;
+  cs.pressure_gradient = false; // its counterpart is the -phi grad p of the air, not an exchange
+  cs.interval = 5;
+  AirCoupling air(sector_grid(), AirProperties{}, cs);
+  air.initialize(dem);
+  double err_volume = 0;
+  for (int c = -1; c < 3; ++c)
+    err_volume = std::max(err_volume, std::abs(solid_volume(air.air(), c) / solid - 1));
+  for (int k = 0; k < 40; ++k) {
+    air.step(dem, cs.interval * dem.settings.dt);
+    dem.run(cs.interval);
+  }
+  for (int c = -1; c < 3; ++c)
+    err_volume = std::max(err_volume, std::abs(solid_volume(air.air(), c) / solid - 1));
+  const AirCouplingTotals& t = air.totals();
+  double scale = 0, err = 0;
+  for (int c = 0; c < 3; ++c) {
+    scale = std::max(scale, std::abs(t.to_grains[c]));
+    err = std::max(err, std::abs(t.to_air[c] + t.to_grains[c] - t.pending[c]));
+  }
+  ASSERT_GT(scale, 0);
+  // round-off: the weights are normalized per grain and divided by each node's own r dtheta dr dz
+  EXPECT_LT(err_volume, 1e-12);
+  EXPECT_LT(err / scale, 1e-10);
+  airgrain::testing::report_measured(
+      "sector grid: solid volume from Psi / grain volume - 1 (max of "
+      "cells and the three face grids)",
+      err_volume, 0.0, 1e-12, "exact by normalization");
+  airgrain::testing::report_measured("sector grid: exchanged momentum imbalance / grain impulse",
+                                     err / scale, 0.0, 1e-10, "momentum conservation");
+  // the air moved: the exchange was not trivially zero
+  double umax = 0;
+  for (int c = 0; c < 3; ++c)
+    for (double u : air.air().u.c[c]) umax = std::max(umax, std::abs(u));
+  EXPECT_GT(umax, 1e-4);
+}
+
+TEST(AirCylindrical, LargeMeanRadiusReproducesTheSlab) {
+  // Poiseuille across a 2.1 mm gap driven along the circumference, and the air fraction of the
+  // same grains, on the slab and on a cylindrical grid of mean radius 100 m
+  const double t = 2.1e-3, Rm = 100.0;
+  AirGrid slab;
+  slab.n = {4, 8, 2};
+  slab.h = {t / 8, t / 8, t / 8};
+  slab.side = {{{AirBoundary::periodic, AirBoundary::periodic},
+                {AirBoundary::wall, AirBoundary::wall},
+                {AirBoundary::periodic, AirBoundary::periodic}}};
+  AirGrid cyl = slab;
+  cyl.coordinates = AirCoordinates::cylindrical;
+  cyl.h[0] = slab.h[0] / Rm;
+  cyl.origin = {0, Rm - t / 2, 0};
+  AirProperties props;
+  AirSolver a(slab, props), b(cyl, props);
+  a.driving_gradient = b.driving_gradient = {10.0, 0, 0};
+  for (int n = 0; n < 40; ++n) {
+    a.step(1.0, Vec3{});
+    b.step(1.0, Vec3{});
+  }
+  double du = 0, umax = 0;
+  for (std::size_t f = 0; f < a.u.c[0].size(); ++f) {
+    umax = std::max(umax, std::abs(a.u.c[0][f]));
+    du = std::max(du, std::abs(a.u.c[0][f] - b.u.c[0][f]));
+  }
+  // grains: slab (x, y, z) -> (r, theta) = (R0 + y, x / Rm)
+  DemSystem dem_a(free_grains()), dem_b(free_grains());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int i = 0; i < 20; ++i) {
+    const Vec3 x{slab.length(0) * U(rng), t * (0.15 + 0.7 * U(rng)), slab.length(2) * U(rng)};
+    dem_a.particles.add(i, x, d_grain / 2, rho_p);
+    const double r = cyl.origin[1] + x[1], th = x[0] / Rm;
+    dem_b.particles.add(i, {r * std::cos(th), r * std::sin(th), x[2]}, d_grain / 2, rho_p);
+  }
+  dem_a.setup();
+  dem_b.setup();
+  AirCouplingSettings cs;
+  AirCoupling ca(slab, props, cs), cb(cyl, props, cs);
+  ca.initialize(dem_a);
+  cb.initialize(dem_b);
+  double dphi = 0, solid_max = 0;
+  for (std::size_t k = 0; k < slab.n_cells(); ++k) {
+    dphi = std::max(dphi, std::abs(ca.air().phi_cell[k] - cb.air().phi_cell[k]));
+    solid_max = std::max(solid_max, 1 - ca.air().phi_cell[k]);
+  }
+  ASSERT_GT(solid_max, 0.05); // the grains do fill the cells
+  // the cylindrical metric differs from the slab's by O(t / Rm) = 2e-5: 1e-4 on both
+  EXPECT_LT(du / umax, 1e-4);
+  EXPECT_LT(dphi, 1e-4);
+  airgrain::testing::report_measured("mean radius 100 m vs slab: Poiseuille max difference / u_max",
+                                     du / umax, 0.0, 1e-4, "slab limit, O(t/R) = 2e-5");
+  airgrain::testing::report_measured("mean radius 100 m vs slab: max air fraction difference", dphi,
+                                     0.0, 1e-4, "slab limit, O(t/R) = 2e-5");
+}
