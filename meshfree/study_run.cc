@@ -6,6 +6,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include "analysis/plot.h"
 #include "core/exit_codes.h"
 #include "core/parameters.h"
 #include "core/run_directory.h"
@@ -29,6 +30,15 @@ void declare(dealii::ParameterHandler& prm) {
   prm.declare_entry("stencil orders", "2, 3", List(Integer(2, 4)),
                     "GMLS polynomial orders to run (2..4; the Laplacian needs >= 2)");
   prm.declare_entry("seed", "1", Integer(0), "seed of the node jitter");
+  prm.declare_entry("surface layers", "1", Integer(0, 3),
+                    "layers of pore nodes along the sphere normals (0: lattice nodes only)");
+  prm.declare_entry("surface pressure", "extrapolation",
+                    dealii::Patterns::Selection("extrapolation|normal momentum"),
+                    "pressure at surface nodes: GMLS extrapolation from the pore nodes, or the "
+                    "normal momentum equation (the first version; does not converge in 3D)");
+  prm.declare_entry("linear solver", "direct",
+                    dealii::Patterns::Selection("direct|trilinos ilu|trilinos amg"),
+                    "UMFPACK LU, or Trilinos GMRES with Ifpack ILU(2) or ML AMG");
   prm.leave_subsection();
 }
 
@@ -57,16 +67,37 @@ int run_study(const CommandLine& cl) {
   PeriodicArrayCase base;
   base.solid_fraction = prm.get_double("solid fraction");
   base.seed = static_cast<unsigned>(prm.get_integer("seed"));
+  base.surface_layers = static_cast<int>(prm.get_integer("surface layers"));
+  base.wall_pressure = prm.get("surface pressure") == "extrapolation"
+                           ? WallPressure::extrapolation
+                           : WallPressure::normal_momentum;
+  const std::string solver = prm.get("linear solver");
+  base.solver = solver == "direct"         ? LinearSolver::direct
+                : solver == "trilinos ilu" ? LinearSolver::trilinos_ilu
+                                           : LinearSolver::trilinos_amg;
   const auto npd = doubles(prm.get("nodes per diameter"));
   const auto orders = doubles(prm.get("stencil orders"));
   prm.leave_subsection();
   RunDirectory dir(out, policy);
   write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
-  SeriesCsv csv(dir.file("study.csv"), {"solid_fraction", "nodes_per_diameter", "order", "nodes",
-                                        "drag_factor_K", "K_zick_homsy", "relative_error",
-                                        "force_balance_error", "wall_s", "node_solves_per_s"});
+  SeriesCsv csv(dir.file("study.csv"),
+                {"solid_fraction", "nodes_per_diameter", "order", "nodes", "drag_factor_K",
+                 "K_zick_homsy", "relative_error", "K_face_flux", "K_momentum",
+                 "force_balance_error", "wall_s", "node_solves_per_s"});
   const double reference = zick_homsy_simple_cubic(base.solid_fraction);
-  for (double m : orders)
+  // accuracy against cost (issue #7, item 7): one series per stencil order
+  analysis::Plot error_plot("MESH-FREE SPHERE ARRAY: DRAG ERROR", "NODES PER DIAMETER",
+                            "|K/K_ZICK-HOMSY - 1|");
+  analysis::Plot cost_plot("MESH-FREE SPHERE ARRAY: ERROR AGAINST WALL TIME", "WALL TIME (S)",
+                           "|K/K_ZICK-HOMSY - 1|");
+  analysis::Plot rate_plot("MESH-FREE STOKES SOLVE: NODES PER SECOND", "NODES",
+                           "NODES / WALL SECOND");
+  error_plot.log_x().log_y();
+  cost_plot.log_x().log_y();
+  rate_plot.log_x().log_y();
+  int colour = 0;
+  for (double m : orders) {
+    std::vector<double> xs, errs, walls, nodes, rates;
     for (double n : npd) {
       PeriodicArrayCase c = base;
       c.order = static_cast<int>(m);
@@ -74,13 +105,28 @@ int run_study(const CommandLine& cl) {
       const auto r = periodic_array_drag(c);
       const double err = r.drag_factor / reference - 1;
       csv.row({c.solid_fraction, n, m, double(r.nodes), r.drag_factor, reference, err,
-               r.force_balance_error, r.wall_seconds, r.nodes / r.wall_seconds});
+               r.drag_factor_face_flux, r.drag_factor_momentum, r.force_balance_error,
+               r.wall_seconds, r.nodes / r.wall_seconds});
       if (!cl.quiet)
         std::printf("order %d, %.1f nodes/diameter: %zu nodes, K = %.4f (Zick & Homsy %.3f, "
                     "error %+.1f %%), momentum balance %.1f %%, %.2f s\n",
                     c.order, n, r.nodes, r.drag_factor, reference, 100 * err,
                     100 * r.force_balance_error, r.wall_seconds);
+      xs.push_back(n);
+      errs.push_back(std::abs(err));
+      walls.push_back(r.wall_seconds);
+      nodes.push_back(double(r.nodes));
+      rates.push_back(r.nodes / r.wall_seconds);
     }
+    const std::string name = "ORDER " + std::to_string(static_cast<int>(m));
+    error_plot.add_points(xs, errs, name, colour);
+    cost_plot.add_points(walls, errs, name, colour);
+    rate_plot.add_points(nodes, rates, name, colour);
+    ++colour;
+  }
+  error_plot.write_png(dir.file("study_error.png"));
+  cost_plot.write_png(dir.file("study_cost.png"));
+  rate_plot.write_png(dir.file("study_nodes_per_second.png"));
   return exit_done;
 }
 
