@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "coupled/air_coupling.h"
+#include "coupled/air_output.h"
 
 namespace airgrain {
 
@@ -67,7 +68,10 @@ inline Column make_column(int nz, double gamma, double freq, bool with_air, doub
 
 struct FlightResult {
   double flight_fraction = 0;    // part of the measured cycles without floor contact
-  double min_floor_pressure = 0; // Pa, gauge, in the bottom cell layer
+  double min_floor_pressure = 0; // Pa, gauge, in the bottom cell layer (a landing spike)
+  // Pa, gauge: the mean pressure of the bottom cell layer over the air steps in flight, averaged
+  // over all measured cycles (the cycle-averaged suction under the flying bed)
+  double mean_flight_pressure = 0;
   bool finite = true;
   std::size_t lost = 0;
 };
@@ -77,13 +81,16 @@ inline FlightResult shake(Column& col, double freq, int skip_cycles, int cycles)
   const int K = col.air ? col.air->settings().interval : 10;
   const double T = 1 / freq;
   long in_flight = 0, total = 0;
+  double flight_pressure_sum = 0;
   FlightResult r;
   while (dem.time < (skip_cycles + cycles) * T) {
     if (col.air) col.air->step(dem, K * dem.settings.dt);
     dem.run(K);
     if (dem.time < skip_cycles * T) continue;
     ++total;
-    if (dem.wall_forces()[0].z == 0 && dem.diagnostics.n_wall_contacts == 0) ++in_flight;
+    const bool flying = dem.wall_forces()[0].z == 0 && dem.diagnostics.n_wall_contacts == 0;
+    if (flying) ++in_flight;
+    if (col.air && flying) flight_pressure_sum += floor_layer_pressure(col.air->air());
     if (col.air) {
       const AirSolver& a = col.air->air();
       for (int j = 0; j < a.grid().n[1]; ++j)
@@ -92,6 +99,7 @@ inline FlightResult shake(Column& col, double freq, int skip_cycles, int cycles)
     }
   }
   r.flight_fraction = double(in_flight) / double(std::max<long>(total, 1));
+  r.mean_flight_pressure = flight_pressure_sum / double(std::max<long>(in_flight, 1));
   for (std::size_t i = 0; i < dem.particles.n_local(); ++i) {
     const Vec3& x = dem.particles.x[i];
     if (!isfinite(x) || !isfinite(dem.particles.v[i])) r.finite = false;

@@ -35,4 +35,9 @@ TEST(ShakenBedInAir, FliesShorterThanInVacuumAndSucksAirBelowAmbient) {
                   fa.flight_fraction / fv.flight_fraction, 0.9, 0.9, "shorter in air (< 0.9)");
   report_measured("shaken bed Gamma=3: min gauge pressure under the bed (Pa)",
                   fa.min_floor_pressure, -1.0, 1.0, "below ambient (< -1 Pa)");
+  // the cycle-averaged observable: the mean pressure under the bed while it flies is a suction
+  // (the gap opening draws air through the bed), not only the landing spike of the minimum
+  EXPECT_LT(fa.mean_flight_pressure, 0.0);
+  report_measured("shaken bed Gamma=3: mean gauge pressure under the bed in flight (Pa)",
+                  fa.mean_flight_pressure, -1.0, 1.0, "below ambient (< 0)");
 }
