@@ -548,11 +548,12 @@ struct AxisymmetricFlow::Impl {
     std::vector<std::vector<Tensor<1, 2>>> grad(fq.size(), std::vector<Tensor<1, 2>>(3));
     double in_p = 0, in_a = 0, out_p = 0, out_a = 0;
     res.flow_rate = 0;
+    res.wall_axial_force = 0;
     for (const auto& cell : dof.active_cell_iterators())
       for (const unsigned f : cell->face_indices()) {
         if (!cell->face(f)->at_boundary()) continue;
         const auto id = cell->face(f)->boundary_id();
-        if (id != body_id && id != inlet_id && id != outlet_id) continue;
+        if (id == axis_id) continue;
         ffv.reinit(cell, f);
         ffv.get_function_values(solution, val);
         ffv.get_function_gradients(solution, grad);
@@ -570,6 +571,12 @@ struct AxisymmetricFlow::Impl {
             continue;
           }
           const Tensor<1, 2> nb = -ffv.normal_vector(q);
+          if (id == wall_id) { // force of the air on the tube wall (n_b out of the wall)
+            const double e_zz = grad[q][1][1], e_rz = 0.5 * (grad[q][0][1] + grad[q][1][0]);
+            res.wall_axial_force +=
+                (-val[q](2) * nb[1] + 2 * s.viscosity * (e_rz * nb[0] + e_zz * nb[1])) * w;
+            continue;
+          }
           const double z = ffv.quadrature_point(q)[1];
           std::size_t best = 0;
           for (std::size_t k = 1; k < n; ++k)

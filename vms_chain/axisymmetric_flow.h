@@ -81,6 +81,7 @@ struct AxisymmetricFlowResult {
   double max_velocity = 0;                                  // max |u| [m/s]
   double inlet_mean_pressure = 0, outlet_mean_pressure = 0; // area-weighted [Pa]
   double flow_rate = 0;                                     // through the outlet [m^3/s]
+  double wall_axial_force = 0; // F_z of the air on the tube wall (surface integral) [N]
 };
 
 // One steady solve. Construct, solve(), then query or write the field.

@@ -279,8 +279,23 @@ int ChainRun::run_chain_study() {
     figure("prescribed_bead_force_N", f_prescribed);
     figure("flow_mean_bead_force_over_prescribed", total / p_.dynamics.n_beads / f_prescribed);
     figure("flow_rate_m3_per_s", fr.flow_rate);
+    figure("flow_wall_axial_force_N", fr.wall_axial_force);
+    // axial momentum balance of the tube: dp pi R_t^2 = chain + wall (+ the momentum flux change)
+    figure("flow_force_balance",
+           (total + fr.wall_axial_force) / (p_.dynamics.pressure_difference * M_PI *
+                                            p_.flow.tube_radius * p_.flow.tube_radius));
     figure("flow_max_speed_m_per_s", fr.max_velocity);
-    figure("flow_gap_reynolds", p_.flow.density * fr.max_velocity * gap / p_.flow.viscosity);
+    const double re_gap = p_.flow.density * fr.max_velocity * gap / p_.flow.viscosity;
+    const double mach = fr.max_velocity / 343.0; // speed of sound in air at 20 C
+    figure("flow_gap_reynolds", re_gap);
+    figure("flow_max_mach_number", mach);
+    // The model is steady, laminar and incompressible: say so when the solution leaves that range
+    // (Mach > 0.3: density changes above ~5 %; gap Reynolds number > 2000: laminar tube flow is
+    // no longer the expected state).
+    if (mach > 0.3 || re_gap > 2000)
+      std::cerr << "airgrain-chain: warning: the air flow reaches Mach " << num(mach)
+                << " and a gap Reynolds number " << num(re_gap)
+                << "; the steady laminar incompressible model is outside its range there\n";
     figure("flow_inlet_mean_pressure_Pa", fr.inlet_mean_pressure);
     figure("flow_outlet_mean_pressure_Pa", fr.outlet_mean_pressure);
     if (!quiet)

@@ -162,6 +162,42 @@ TEST(AxisymmetricFlow, HardCaseVeryHighReynoldsFailsCleanlyOrConverges) {
   }
 }
 
+TEST(AxisymmetricFlow, ChainInTubeForcesBalanceThePressureDrop) {
+  // Three touching beads on the axis of a tube, Stokes flow driven by p_in: the axial momentum
+  // balance of the tube, p_in pi R_t^2 = sum of the bead forces + the wall force (no momentum
+  // flux in Stokes flow; the inlet traction is imposed, the outlet traction is zero), and each
+  // bead's consistent reaction against its surface integral of pressure + shear.
+  AxisymmetricFlowSettings s;
+  s.bead_radius = 1;
+  s.bead_centres = {-1.99, 0, 1.99};
+  s.neck_radius = 0.3;
+  s.tube_radius = 2;
+  s.upstream_length = s.downstream_length = 2;
+  s.cells_per_half_circle = 32;
+  s.stokes = true;
+  s.density = s.viscosity = 1;
+  s.drive = FlowDrive::pressure_drop;
+  s.inlet_pressure = 1;
+  AxisymmetricFlow flow(s);
+  const auto& r = flow.solve();
+  ASSERT_TRUE(r.converged) << r.message;
+  double beads = 0;
+  for (const BodyForce& f : r.bead_force) {
+    beads += f.axial;
+    // 1 %: two evaluations of the same force (weak residual and traction integral) differ by
+    // the discretisation error of the traction only
+    EXPECT_NEAR((f.axial_pressure + f.axial_viscous) / f.axial, 1.0, 0.01);
+  }
+  const double balance = (beads + r.wall_axial_force) / (M_PI * s.tube_radius * s.tube_radius);
+  // 1 %: the balance holds exactly for the continuous solution; the discrete traction integral
+  // on the wall carries the discretisation error of the stress
+  report_measured("flow_chain_tube_momentum_balance", balance, 1.0, 0.01,
+                  "p_in pi R_t^2 = bead + wall forces");
+  EXPECT_NEAR(balance, 1.0, 0.01);
+  EXPECT_GT(beads, 0);
+  EXPECT_GT(r.wall_axial_force, 0);
+}
+
 TEST(AxisymmetricFlow, RejectsBadGeometry) {
   AxisymmetricFlowSettings s;
   s.tube_radius = 0.55; // tighter than 1.2 bead radii
