@@ -1,6 +1,7 @@
 #include "coupled/air_coupling.h"
 
 #include "coupled/added_mass.h"
+#include "granular/threading.h"
 
 #include <algorithm>
 #include <chrono>
@@ -38,13 +39,40 @@ void AirCoupling::attach_timers(TimerTable* t) {
                          "air fraction, interpolation, air-grain forces, spreading");
 }
 
+template <class F> void AirCoupling::for_grains(std::size_t n, F&& f) const {
+  for_blocks(threads_, n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) f(i);
+  });
+}
+
+template <class F>
+void AirCoupling::spread(std::size_t n, const std::vector<std::vector<double>*>& out, F&& f) const {
+  const std::size_t m = out.size();
+  std::vector<std::vector<std::vector<double>>> copies(std::size_t(std::max(1, threads_)));
+  const std::size_t blocks =
+      for_blocks(threads_, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        std::vector<std::vector<double>*> dst(out);
+        if (t > 0) { // block 0 adds into out itself
+          copies[t].resize(m);
+          for (std::size_t j = 0; j < m; ++j) {
+            copies[t][j].assign(out[j]->size(), 0.0);
+            dst[j] = &copies[t][j];
+          }
+        }
+        for (std::size_t i = begin; i < end; ++i) f(i, dst.data());
+      });
+  for (std::size_t t = 1; t < blocks; ++t)
+    for (std::size_t j = 0; j < m; ++j)
+      for (std::size_t k = 0; k < out[j]->size(); ++k) (*out[j])[k] += copies[t][j][k];
+}
+
 void AirCoupling::build_stencils(const Particles& p) {
   const AirGrid& g = air_.grid();
   const std::size_t n = p.n_local();
   stencils_.resize(n * 6);
   basis_.resize(n);
   const double b = kernel_width_;
-  for (std::size_t i = 0; i < n; ++i) {
+  for_grains(n, [&](std::size_t i) {
     // grain position in grid coordinates: (x, y, z) or (theta, r, z), where the Gaussian Psi is
     // taken in physical distance (arc length r dtheta along theta)
     const Vec3 xg = g.grid_coordinates(p.x[i]);
@@ -85,7 +113,7 @@ void AirCoupling::build_stencils(const Particles& p) {
         for (int m = 0; m < st.count; ++m) st.weight[m] /= sum;
       }
     }
-  }
+  });
 }
 
 template <class F> void AirCoupling::for_nodes(std::size_t i, int c, F&& f) const {
@@ -120,26 +148,29 @@ void AirCoupling::compute_air_fraction(const Particles& p) {
   FaceFields solid;
   solid.resize(g);
   // Eq. (7) on the grid: phi_a = 1 - (solid volume weighted by Psi) / control volume, floored
-  for (std::size_t i = 0; i < n; ++i) {
-    const double vp = 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
-    for_nodes(i, -1, [&](std::size_t k, double w, double V) { solid_cell[k] += vp * w / V; });
-    for (int c = 0; c < 3; ++c)
-      for_nodes(i, c, [&](std::size_t k, double w, double V) { solid.c[c][k] += vp * w / V; });
-  }
+  spread(n, {&solid_cell, &solid.c[0], &solid.c[1], &solid.c[2]},
+         [&](std::size_t i, std::vector<double>* const* dst) {
+           const double vp = 4.0 / 3.0 * M_PI * p.radius[i] * p.radius[i] * p.radius[i];
+           for_nodes(i, -1, [&](std::size_t k, double w, double V) { (*dst[0])[k] += vp * w / V; });
+           for (int c = 0; c < 3; ++c)
+             for_nodes(i, c,
+                       [&](std::size_t k, double w, double V) { (*dst[1 + c])[k] += vp * w / V; });
+         });
   for (std::size_t k = 0; k < g.n_cells(); ++k)
     air_.phi_cell[k] = std::max(floor, 1.0 - solid_cell[k]);
   for (int c = 0; c < 3; ++c)
     for (std::size_t k = 0; k < solid.c[c].size(); ++k)
       air_.phi_face.c[c][k] = std::max(floor, 1.0 - solid.c[c][k]);
   phi_grain_.assign(n, 1.0);
-  for (std::size_t i = 0; i < n; ++i) {
+  for_grains(n, [&](std::size_t i) {
     double phi = 0;
     for_nodes(i, -1, [&](std::size_t k, double w, double) { phi += w * air_.phi_cell[k]; });
     phi_grain_[i] = phi;
-  }
+  });
 }
 
 void AirCoupling::initialize(DemSystem& dem) {
+  threads_ = std::max(1, dem.threads());
   dem.fluid.resize(dem.particles.n_local());
   if (settings_.added_mass) {
     // the explicit added mass is stable below the grain's own mass (coupled/added_mass.h)
@@ -169,6 +200,7 @@ void AirCoupling::resume(DemSystem& dem, const AirSolverState& state,
                          const AirCouplingTotals& totals) {
   if (dem.fluid.force.size() != dem.particles.n_local())
     throw std::invalid_argument("air coupling: the checkpoint holds no fluid load of the grains");
+  threads_ = std::max(1, dem.threads());
   build_stencils(dem.particles);
   compute_air_fraction(dem.particles); // phi at the grains; the grid fields come from the state
   air_.set_state(state);
@@ -206,7 +238,7 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
           for (int i = 0; i < g.n[0]; ++i)
             vort[g.cell_index(i, j, k)] = air_.cell_vorticity(i, j, k);
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    for_grains(n, [&](std::size_t i) {
       const double d = 2 * p.radius[i];
       const Vec3 ua = interpolate(i, air_.u);
       const Vec3 w = ua - p.v[i];
@@ -235,7 +267,7 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
         if (settings_.air_torque) torque = air_forces::rotational_drag_torque(rho, mu, d, Om);
       }
       torque_new_[i] = torque;
-    }
+    });
     return;
   }
   FaceFields gradp;
@@ -244,8 +276,8 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
   Particles& p_mut = dem.particles;
   std::vector<Vec3> torque_old = dem.fluid.torque;
   for (std::size_t i = 0; i < n; ++i) dem.fluid.torque[i] = torque_new_[i];
-  for (std::size_t i = 0; i < n; ++i) {
-    const double vp = 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);
+  for_grains(n, [&](std::size_t i) {
+    const double vp = 4.0 / 3.0 * M_PI * p.radius[i] * p.radius[i] * p.radius[i];
     dem.fluid.u_fluid[i] = interpolate(i, air_.u);
     dem.fluid.drag_k[i] = k_grain_[i];
     Vec3 f = lift_[i];
@@ -258,7 +290,7 @@ void AirCoupling::compute_loads(DemSystem& dem, bool before_step) {
     p_mut.f[i] += f - dem.fluid.force[i];
     p_mut.torque[i] += dem.fluid.torque[i] - torque_old[i];
     dem.fluid.force[i] = f;
-  }
+  });
 }
 
 Vec3 AirCoupling::volume_integral(const FaceFields& f) const {
@@ -280,6 +312,7 @@ AirStepInfo AirCoupling::step(DemSystem& dem, double dt_air) {
   const auto t0 = clock::now();
   if (!initialized_) initialize(dem);
   dt_air_ = dt_air;
+  threads_ = std::max(1, dem.threads());
   Particles& p = dem.particles;
   const std::size_t n = p.n_local();
   const AirGrid& g = air_.grid();
@@ -302,20 +335,25 @@ AirStepInfo AirCoupling::step(DemSystem& dem, double dt_air) {
       for (std::size_t k = 0; k < reaction_.c[c].size(); ++k)
         reaction_.c[c][k] = -air_.last_drag().c[c][k];
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      // grid components at the grain (cylindrical: (theta, r, z) of its polar angle)
-      const Vec3 J = to_grid(i, dem.fluid.drag_impulse[i]);
-      const Vec3 v = to_grid(i, p.v[i]), lift = to_grid(i, lift_[i]);
-      for (int c = 0; c < 3; ++c) {
-        const double kv = k_grain_[i] * v[c], kk = k_grain_[i];
-        const double r = -(J[c] / dt_air + lift[c]);
-        for_nodes(i, c, [&](std::size_t f, double w, double V) {
-          air_.beta.c[c][f] += kk * w / V;
-          air_.beta_ug.c[c][f] += kv * w / V;
-          reaction_.c[c][f] += r * w / V;
-        });
-      }
-    }
+    spread(n,
+           {&air_.beta.c[0], &air_.beta.c[1], &air_.beta.c[2], &air_.beta_ug.c[0],
+            &air_.beta_ug.c[1], &air_.beta_ug.c[2], &reaction_.c[0], &reaction_.c[1],
+            &reaction_.c[2]},
+           [&](std::size_t i, std::vector<double>* const* dst) {
+             // grid components at the grain (cylindrical: (theta, r, z) of its polar angle)
+             const Vec3 J = to_grid(i, dem.fluid.drag_impulse[i]);
+             const Vec3 v = to_grid(i, p.v[i]), lift = to_grid(i, lift_[i]);
+             for (int c = 0; c < 3; ++c) {
+               const double kv = k_grain_[i] * v[c], kk = k_grain_[i];
+               const double r = -(J[c] / dt_air + lift[c]);
+               std::vector<double>&beta = *dst[c], &beta_ug = *dst[3 + c], &reaction = *dst[6 + c];
+               for_nodes(i, c, [&](std::size_t f, double w, double V) {
+                 beta[f] += kk * w / V;
+                 beta_ug[f] += kv * w / V;
+                 reaction[f] += r * w / V;
+               });
+             }
+           });
     air_.force = reaction_;
     totals_.to_air += dt_air * volume_integral(reaction_);
   }

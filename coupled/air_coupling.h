@@ -79,6 +79,12 @@ private:
   // stencils_[i * 6 + 2 d + s]: grain i, direction d, s = 0 centres, 1 faces
   void build_stencils(const Particles& p);
   template <class F> void for_nodes(std::size_t i, int c, F&& f) const; // c = -1: cell centres
+  // The grain loops run on the DEM's threads (granular/threading.h): gathers per grain block;
+  // spreading into `out` through per-block copies added in block order (deterministic for a
+  // given thread count). f(i, dst) adds grain i's share into dst[0 .. out.size() - 1].
+  template <class F> void for_grains(std::size_t n, F&& f) const;
+  template <class F>
+  void spread(std::size_t n, const std::vector<std::vector<double>*>& out, F&& f) const;
   void compute_air_fraction(const Particles& p);
   void compute_loads(DemSystem& dem, bool before_step);
   // grid components (cylindrical: theta, r, z at grain i's polar angle) <-> Cartesian
@@ -99,6 +105,7 @@ private:
   TimerTable* timers_ = nullptr;
   int t_air_ = -1, t_coupling_ = -1;
   bool initialized_ = false;
+  int threads_ = 1;                 // the DEM's threads
   double dt_air_ = 0;               // the air step of the step in progress
   bool added_mass_history_ = false; // the fluid load holds the velocities of the last air step
 };

@@ -6,3 +6,4 @@ airgrain_add_test(coupled_air_gamma11_test slow SOURCES air_gamma11_test.cc LIBS
 airgrain_add_test(coupled_air_cylindrical_test validation SOURCES air_cylindrical_test.cc LIBS airgrain_cell)
 airgrain_add_test(coupled_bed_voids_test validation SOURCES bed_voids_test.cc LIBS airgrain_cell)
 airgrain_add_test(coupled_air_added_mass_test validation SOURCES air_added_mass_test.cc LIBS airgrain_cell)
+airgrain_add_test(coupled_air_coupling_threads_test validation SOURCES air_coupling_threads_test.cc LIBS airgrain_cell)
