@@ -8,6 +8,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/UmfPackSupport>
 
+#include "meshfree/kd_tree.h"
 #include "meshfree/trilinos_solver.h"
 
 namespace airgrain::meshfree {
@@ -33,22 +34,32 @@ VmsFlow<dim>::VmsFlow(const NodeCloud<dim>& cloud, const DifferentialOperators<d
     for (int i = 0; i < n && pinned_ < 0; ++i)
       if (cloud.kind[i] == NodeKind::pore) pinned_ = i; // p is defined up to a constant
   if (settings_.wall_pressure == WallPressure::extrapolation) {
-    wall_extrapolation_.assign(n, {});
+    // the nearest pore nodes (periodic images included) of every no-slip node: a search of its
+    // own, since between grains closer than h a node's stencil may hold almost no pore node
     const int want = stencil_size(dim, ops.order);
+    std::vector<Point<dim>> all, pts;
+    std::vector<int> all_owner, owner;
+    periodic_images(cloud, (1.5 * std::pow(double(want), 1.0 / dim) + 2.0) * cloud.spacing(), all,
+                    all_owner);
+    for (std::size_t j = 0; j < all.size(); ++j)
+      if (cloud.kind[all_owner[j]] == NodeKind::pore) {
+        pts.push_back(all[j]);
+        owner.push_back(all_owner[j]);
+      }
+    if (static_cast<int>(pts.size()) < want)
+      throw std::runtime_error("VMS flow: too few pore nodes to extrapolate the wall pressure");
+    const KdTree<dim> tree(pts);
+    wall_extrapolation_.assign(n, {});
+    std::vector<int> idx;
+    std::vector<double> d2;
     for (int i = 0; i < n; ++i) {
       if (cloud.kind[i] != NodeKind::grain_surface && cloud.kind[i] != NodeKind::wall) continue;
+      tree.nearest(cloud.x[i], want, idx, d2);
       std::vector<Point<dim>> off;
-      std::vector<int> nb;
-      for (std::size_t j = 1; j < cloud.neighbours[i].size() && int(nb.size()) < want; ++j)
-        if (cloud.kind[cloud.neighbours[i][j]] == NodeKind::pore) {
-          nb.push_back(cloud.neighbours[i][j]);
-          off.push_back(cloud.offsets[i][j]);
-        }
-      if (int(nb.size()) < monomial_count(dim, ops.order) + 1)
-        throw std::runtime_error("VMS flow: too few pore neighbours to extrapolate the wall "
-                                 "pressure (raise the boundary stencil size)");
+      for (int j : idx) off.push_back(pts[j] - cloud.x[i]);
       const Eigen::VectorXd w = interpolation_weights<dim>(off, ops.order);
-      for (std::size_t j = 0; j < nb.size(); ++j) wall_extrapolation_[i].emplace_back(nb[j], w[j]);
+      for (std::size_t j = 0; j < idx.size(); ++j)
+        wall_extrapolation_[i].emplace_back(owner[idx[j]], w[j]);
     }
   }
 }

@@ -2,3 +2,4 @@ airgrain_add_test(meshfree_gmls_test unit SOURCES gmls_test.cc LIBS airgrain_mes
 airgrain_add_test(meshfree_flow_test validation SOURCES flow_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_drag_test validation SOURCES drag_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_sphere_array_test validation SOURCES sphere_array_test.cc LIBS airgrain_meshfree)
+airgrain_add_test(meshfree_close_grains_test validation SOURCES close_grains_test.cc LIBS airgrain_meshfree)
