@@ -297,11 +297,17 @@ struct AxisymmetricFlow::Impl {
     DoFTools::map_dofs_to_support_points(mapping, dof, support);
     for (const auto i : body) {
       const double z = support.at(i)[1];
-      std::size_t best = 0;
-      for (std::size_t k = 1; k < s.bead_centres.size(); ++k)
-        if (std::abs(z - s.bead_centres[k]) < std::abs(z - s.bead_centres[best])) best = k;
-      bead_of_body_dof[i] = int(best);
+      bead_of_body_dof[i] = int(nearest_bead(z));
     }
+  }
+
+  // The bead a point of the body boundary belongs to: the nearest centre along the axis (a neck
+  // is split at its mid-plane).
+  std::size_t nearest_bead(double z) const {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < s.bead_centres.size(); ++k)
+      if (std::abs(z - s.bead_centres[k]) < std::abs(z - s.bead_centres[best])) best = k;
+    return best;
   }
 
   void apply_boundary_values(Vector<double>& u, double factor) const {
@@ -578,9 +584,7 @@ struct AxisymmetricFlow::Impl {
             continue;
           }
           const double z = ffv.quadrature_point(q)[1];
-          std::size_t best = 0;
-          for (std::size_t k = 1; k < n; ++k)
-            if (std::abs(z - s.bead_centres[k]) < std::abs(z - s.bead_centres[best])) best = k;
+          const std::size_t best = nearest_bead(z);
           const double e_zz = grad[q][1][1], e_rz = 0.5 * (grad[q][0][1] + grad[q][1][0]);
           res.bead_force[best].axial_pressure += -val[q](2) * nb[1] * w;
           res.bead_force[best].axial_viscous += 2 * s.viscosity * (e_rz * nb[0] + e_zz * nb[1]) * w;
