@@ -90,6 +90,22 @@ int wrap_or_clamp(const AirGrid& g, int d, int q, int m) {
   return g.periodic(d) ? (q % m + m) % m : std::clamp(q, 0, m - 1);
 }
 
+// Calls f(d, s, neighbour, N, kappa_f A / dist) for the six control-volume faces of node q (index
+// P) of component c: the viscous link of the flux kappa_f A (u_P - u_N)/dist, kappa_f the mean of
+// the two nodes' phi mu_eff, A and dist with the grid's metric.
+template <class F>
+void for_each_link(const AirGrid& g, const std::vector<double>& kappa, int c, const int q[3],
+                   std::size_t P, F&& f) {
+  const double r = g.radius(c, q[1]);
+  for (int d = 0; d < 3; ++d)
+    for (int s = 0; s < 2; ++s) {
+      const Neighbor nb = neighbor(g, c, q, d, s);
+      const std::size_t N = g.face_index(c, nb.q[0], nb.q[1], nb.q[2]);
+      f(d, s, nb, N,
+        0.5 * (kappa[P] + kappa[N]) * g.face_area(c, q[1], d, s) / g.step_length(d, r));
+    }
+}
+
 } // namespace
 
 AirSolver::AirSolver(const AirGrid& grid, const AirProperties& props)
@@ -241,20 +257,16 @@ void AirSolver::apply_momentum(int c, const std::vector<double>& x, std::vector<
       y[P] = x[P];
       return;
     }
-    const double r = g.radius(c, j);
     double acc = 0;
-    for (int d = 0; d < 3; ++d)
-      for (int s = 0; s < 2; ++s) {
-        const Neighbor nb = neighbor(g, c, q, d, s);
-        const std::size_t N = g.face_index(c, nb.q[0], nb.q[1], nb.q[2]);
-        const double xn = nb.sign * x[N];
-        // div(phi mu_eff grad u): flux kappa_f A (u_P - u_N)/dist, kappa_f the mean of the nodes
-        const double geo = g.face_area(c, j, d, s) / g.step_length(d, r);
-        acc += 0.5 * (visc_[c][P] + visc_[c][N]) * geo * (x[P] - xn);
-        // div(rho phi u~ u): outgoing mass flux times the mean of the two nodes
-        if (props_.convection)
-          acc += (s == 1 ? 1 : -1) * cv_flux_[c][2 * d + s][P] * 0.5 * (x[P] + xn);
-      }
+    for_each_link(g, visc_[c], c, q, P,
+                  [&](int d, int s, const Neighbor& nb, std::size_t N, double kappa_geo) {
+                    const double xn = nb.sign * x[N];
+                    // div(phi mu_eff grad u): flux kappa_f A (u_P - u_N)/dist
+                    acc += kappa_geo * (x[P] - xn);
+                    // div(rho phi u~ u): outgoing mass flux times the mean of the two nodes
+                    if (props_.convection)
+                      acc += (s == 1 ? 1 : -1) * cv_flux_[c][2 * d + s][P] * 0.5 * (x[P] + xn);
+                  });
     y[P] = op_diag_[c][P] * x[P] + acc / g.volume(c, j);
   });
 }
@@ -354,16 +366,11 @@ int AirSolver::solve_momentum(int c, const std::vector<double>& rhs, std::vector
   for_each_node(g, c, [&](int i, int j, int k, std::size_t P) {
     const int q[3] = {i, j, k};
     if (g.fixed_face(c, q[c])) return;
-    const double r = g.radius(c, j);
     double dg = 0;
-    for (int d = 0; d < 3; ++d)
-      for (int s = 0; s < 2; ++s) {
-        const Neighbor nb = neighbor(g, c, q, d, s);
-        const std::size_t N = g.face_index(c, nb.q[0], nb.q[1], nb.q[2]);
-        const double self = N == P ? nb.sign : 0.0;
-        dg += 0.5 * (visc_[c][P] + visc_[c][N]) * (1 - self) * g.face_area(c, j, d, s) /
-              g.step_length(d, r);
-      }
+    for_each_link(g, visc_[c], c, q, P,
+                  [&](int, int, const Neighbor& nb, std::size_t N, double kappa_geo) {
+                    dg += kappa_geo * (1 - (N == P ? nb.sign : 0.0));
+                  });
     inv_diag[P] = 1.0 / (op_diag_[c][P] + dg / g.volume(c, j));
   });
   return bicgstab(

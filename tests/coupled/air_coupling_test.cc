@@ -56,6 +56,18 @@ double terminal_velocity(DragModel model) {
   return -dem.particles.v[0].z;
 }
 
+// 40 grains at random places of the box [0, L)^3 with random velocities (up to 1 m/s) and spins
+// (up to 3e3 1/s); DEM step 2e-5 s.
+void add_random_grains(DemSystem& dem, unsigned seed, double L) {
+  dem.settings.dt = 2e-5;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1), V(-1, 1);
+  for (int i = 0; i < 40; ++i)
+    dem.particles.add(i, {L * U(rng), L * U(rng), L * U(rng)}, d / 2, rho_p,
+                      {V(rng), V(rng), V(rng)}, {3e3 * V(rng), 3e3 * V(rng), 3e3 * V(rng)});
+  dem.setup();
+}
+
 // Ergun's pressure gradient for superficial velocity U through a bed of air fraction phi.
 double ergun_gradient(double U, double phi) {
   return 150 * mu * (1 - phi) * (1 - phi) * U / (phi * phi * phi * d * d) +
@@ -133,14 +145,8 @@ TEST(AirCoupling, FixedBedFollowsErgun) {
 
 TEST(AirCoupling, ExchangedMomentumBalancesToRoundOff) {
   DemSystem dem(free_grains(false));
-  dem.settings.dt = 2e-5;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> U(0, 1), V(-1, 1);
   const double L = 2e-3;
-  for (int i = 0; i < 40; ++i)
-    dem.particles.add(i, {L * U(rng), L * U(rng), L * U(rng)}, d / 2, rho_p,
-                      {V(rng), V(rng), V(rng)}, {3e3 * V(rng), 3e3 * V(rng), 3e3 * V(rng)});
-  dem.setup();
+  add_random_grains(dem, 3, L);
   const Vec3 p0 = dem.momentum();
   AirCouplingSettings cs;
   cs.drag = DragModel::wen_yu;
@@ -184,14 +190,8 @@ TEST(AirCoupling, TotalMomentumOfAirAndGrainsChangesOnlyByTheExternalForce) {
   // (AirSolver::bdf_momentum); the conservative form (flux-form convection and viscosity,
   // d(phi u)/dt, the pressure pair on the same Psi face weights) makes the total exact.
   DemSystem dem(free_grains(false));
-  dem.settings.dt = 2e-5;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> U(0, 1), V(-1, 1);
   const double L = 2e-3;
-  for (int i = 0; i < 40; ++i)
-    dem.particles.add(i, {L * U(rng), L * U(rng), L * U(rng)}, d / 2, rho_p,
-                      {V(rng), V(rng), V(rng)}, {3e3 * V(rng), 3e3 * V(rng), 3e3 * V(rng)});
-  dem.setup();
+  add_random_grains(dem, 5, L);
   AirCouplingSettings cs;
   cs.drag = DragModel::gidaspow;
   cs.pressure_gradient = true;
