@@ -16,6 +16,7 @@
 #include "core/json_writer.h"
 #include "core/parameters.h"
 #include "core/run_directory.h"
+#include "core/run_manifest.h"
 #include "core/series_csv.h"
 #include "core/timers.h"
 #include "core/version.h"
@@ -100,18 +101,7 @@ void ChainRun::write_manifest() {
   j.begin_object("figures");
   for (const auto& [k, v] : figure_list_) j.value(k, v);
   j.end_object();
-  for (const auto kind : {TimerTable::Kind::effect, TimerTable::Kind::phase}) {
-    j.begin_array(kind == TimerTable::Kind::effect ? "effects" : "phases");
-    for (const auto& e : timers_.entries())
-      if (e.kind == kind && e.calls > 0) {
-        j.begin_object();
-        j.value("name", e.name);
-        j.value("seconds", e.seconds);
-        j.value("share", e.seconds / std::max(1e-12, wall_.seconds()));
-        j.end_object();
-      }
-    j.end_array();
-  }
+  write_time_shares(j, timers_, wall_.seconds());
   j.raw("parameters", parameters_as_json(prm_));
   j.end_object();
   write_file_atomically(dir_->file("run.json"), j.str());
