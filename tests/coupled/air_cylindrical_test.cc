@@ -55,7 +55,7 @@ double axial_poiseuille_error(int nr) {
 // (b) u_theta(r) with d/dr((1/r) d(r u)/dr) = -f/mu: u = -f r^2/(3 mu) + a r + b/r; the radial
 // pressure balances the centrifugal force, dp/dr = rho u^2 / r
 struct AzimuthalResult {
-  double velocity_error, pressure_error;
+  double velocity_error, pressure_error, vorticity_error;
 };
 AzimuthalResult azimuthal_flow_error(int nr) {
   const AirGrid g = annulus_grid(nr);
@@ -90,7 +90,15 @@ AzimuthalResult azimuthal_flow_error(int nr) {
   }
   integral *= (rb - ra) / (3 * m);
   const double dp = s.p[g.cell_index(0, nr - 1, 0)] - s.p[g.cell_index(0, 0, 0)];
-  return {err / umax, std::abs(dp / integral - 1)};
+  // vorticity (1/r) d(r u)/dr = -3 c0 r + 2 a at the interior cell centres (the metric curl the
+  // Saffman and Magnus lifts use)
+  double werr = 0, wmax = 0;
+  for (int j = 1; j + 1 < nr; ++j) {
+    const double r = g.radius(-1, j), w = -3 * c0 * r + 2 * a;
+    wmax = std::max(wmax, std::abs(w));
+    werr = std::max(werr, std::abs(s.cell_vorticity(0, j, 0)[2] - w));
+  }
+  return {err / umax, std::abs(dp / integral - 1), werr / wmax};
 }
 
 } // namespace
@@ -134,6 +142,17 @@ TEST(AirCylindrical, AzimuthallyDrivenFlowConvergesAtSecondOrder) {
                                      r32.pressure_error, 0.0, 0.002, "centrifugal balance");
   airgrain::testing::report_measured("azimuthal flow, order of the radial pressure error (16->32)",
                                      p_order, 2.0, 0.5, "centrifugal balance");
+  // the metric curl at the cell centres (central differences of cell-centred velocities plus
+  // u_theta/r): converging between first and second order in this range (measured 1.53 (8->16),
+  // 1.68 (16->32)); 0.5 % at 32 cells and an order above 1.4
+  const double w_order = std::log2(r16.vorticity_error / r32.vorticity_error);
+  EXPECT_LT(r32.vorticity_error, 5e-3);
+  EXPECT_GT(w_order, 1.4);
+  airgrain::testing::report_measured("azimuthal flow, vorticity (1/r) d(r u)/dr max rel. error at "
+                                     "32 cells",
+                                     r32.vorticity_error, 0.0, 5e-3, "exact curl of the profile");
+  airgrain::testing::report_measured("azimuthal flow, vorticity order in h (16->32)", w_order, 2.0,
+                                     0.6, "exact curl of the profile");
 }
 
 namespace {
