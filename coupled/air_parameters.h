@@ -29,10 +29,6 @@ struct AirParameters {
   // the sector angle or 2 pi, walls at the cylinders); the floor a wall and the top open in both.
   // Throws InputError for a kernel width the grid cannot hold.
   AirGrid grid(const CellParameters& cell, const std::string& file) const;
-  // Former name, kept for the callers in cell_parameters.cc and cell_run.cc (same grid).
-  AirGrid slab_grid(const CellParameters& cell, const std::string& file) const {
-    return grid(cell, file);
-  }
 };
 
 } // namespace airgrain

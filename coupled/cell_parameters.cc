@@ -314,7 +314,7 @@ void CellParameters::parse(ParameterHandler& prm) {
                      "below the diameter (uniform) or half of it (gaussian)");
   if (has_effect("air")) {
     air.parse(prm, f);
-    air.slab_grid(*this, f); // checks the geometry and the grid
+    air.grid(*this, f); // checks the grid
   }
   if (has_effect("rolling resistance") && rolling_friction <= 0)
     throw InputError(origin("Contacts/rolling friction"), "Contacts/rolling friction",

@@ -515,7 +515,7 @@ int CellRun::execute() {
   first_step_ = sys.step_count;
   if (p_.has_effect("air")) {
     // the bed settles dry; the air starts at rest around it when the vibration starts
-    air_ = std::make_unique<AirCoupling>(p_.air.slab_grid(p_, p_.source_file), p_.air.properties,
+    air_ = std::make_unique<AirCoupling>(p_.air.grid(p_, p_.source_file), p_.air.properties,
                                          p_.air.coupling);
     air_->attach_timers(&timers_);
     if (restart) {
