@@ -8,7 +8,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
-#include <mpi.h>
+#include "core/mpi_session.h"
 
 #include <cstdlib>
 #include <stdexcept>
@@ -16,19 +16,6 @@
 namespace airgrain {
 
 namespace {
-// Trilinos' Epetra objects need MPI; a program that did not start it (tests, airgrain-cell in
-// serial) gets it started here once and finalized at exit.
-void ensure_mpi() {
-  int started = 0;
-  MPI_Initialized(&started);
-  if (started) return;
-  MPI_Init(nullptr, nullptr);
-  std::atexit([] {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (!finalized) MPI_Finalize();
-  });
-}
 
 struct Stencil {
   std::size_t row;
@@ -53,7 +40,7 @@ struct PressurePoisson::Impl {
 };
 
 PressurePoisson::PressurePoisson(const AirGrid& g)
-    : impl_((ensure_mpi(), std::make_unique<Impl>())) {
+    : impl_((ensure_mpi_started(), std::make_unique<Impl>())) {
   Impl& m = *impl_;
   m.grid = g;
   const std::size_t n = g.n_cells();

@@ -8,28 +8,13 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
-#include <mpi.h>
+#include "core/mpi_session.h"
 
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 namespace airgrain::meshfree {
-
-namespace {
-// Epetra needs MPI; serial programs and tests get it started once here, finalized at exit.
-void start_mpi_once() {
-  int started = 0;
-  MPI_Initialized(&started);
-  if (started) return;
-  MPI_Init(nullptr, nullptr);
-  std::atexit([] {
-    int done = 0;
-    MPI_Finalized(&done);
-    if (!done) MPI_Finalize();
-  });
-}
-} // namespace
 
 struct TrilinosKrylov::Impl {
   TrilinosPreconditioner kind;
@@ -42,7 +27,7 @@ struct TrilinosKrylov::Impl {
 };
 
 TrilinosKrylov::TrilinosKrylov(TrilinosPreconditioner kind, int ilu_fill, double tolerance)
-    : impl_((start_mpi_once(), std::make_unique<Impl>())) {
+    : impl_((ensure_mpi_started(), std::make_unique<Impl>())) {
   impl_->kind = kind;
   impl_->fill = ilu_fill;
   impl_->tolerance = tolerance;
