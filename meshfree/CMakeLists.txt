@@ -20,9 +20,10 @@ target_include_directories(airgrain_meshfree SYSTEM PUBLIC ${AIRGRAIN_UMFPACK_IN
 target_link_libraries(airgrain_meshfree PUBLIC Eigen3::Eigen ${AIRGRAIN_UMFPACK_LIBRARY} airgrain_core
                       airgrain_granular)
 
-# the study driver uses core/ (parameters, run directory, CSV) and analysis/ (PNG plots)
+# the study driver uses core/ (parameters, run directory, CSV) and analysis/ (PNG plots, and the
+# chains of the vibrated bed's scan)
 add_library(airgrain_meshfree_app STATIC study_run.cc fine_coarse_run.cc scene_parameters.cc
-                                        scene_run.cc)
+                                        scene_run.cc vibrated_bed.cc)
 target_link_libraries(airgrain_meshfree_app PUBLIC airgrain_meshfree airgrain_core airgrain_analysis)
 
 add_executable(airgrain-meshfree main.cc)

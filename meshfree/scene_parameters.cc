@@ -28,6 +28,16 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("headroom", "6", Double(1, 1000),
                     "air above the settled bed, in mean diameters");
   prm.declare_entry("seed", "1", Integer(0), "seed of the bed's sizes and jitter");
+  prm.declare_entry("vibration Gamma", "0", Double(0, 50),
+                    "0: the settled bed is the assembly (one chain); > 0: the settled bed is "
+                    "shaken by its floor, z_f = A (1 - cos 2 pi f t), Gamma = A (2 pi f)^2 / g, "
+                    "and taken after `vibration cycles` (paper Sec. III: the assembly of Fig. 5 "
+                    "comes from a vibrated bed); vibration.csv lists its chains over the cycles");
+  prm.declare_entry("vibration frequency", "30.8", Double(1e-3, 1e4),
+                    "shaking frequency f [Hz] (the paper's: 17.1-40.1 Hz)");
+  prm.declare_entry("vibration cycles", "2.5", Double(1e-3, 1000),
+                    "cycles of shaking before the air is switched on; the fractional part is the "
+                    "phase of the take (0.5: floor at its top)");
   prm.leave_subsection();
   prm.enter_subsection("Air");
   prm.declare_entry("nodes per diameter", "6", Double(2, 40), "node spacing h = sigma / this");
@@ -76,6 +86,9 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.pressure_difference = prm.get_double("pressure difference");
   s.headroom = prm.get_double("headroom");
   s.bed.seed = std::uint64_t(prm.get_integer("seed"));
+  s.vibration.gamma = prm.get_double("vibration Gamma");
+  s.vibration.frequency = prm.get_double("vibration frequency");
+  s.vibration.cycles = prm.get_double("vibration cycles");
   prm.leave_subsection();
   if (!(s.bed.spread < 0.5 * s.bed.diameter))
     throw InputError(file, "Assembly/diameter spread", std::to_string(s.bed.spread),
@@ -105,6 +118,7 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.wall_budget = prm.get_double("wall time budget");
   s.snapshot_interval = int(prm.get_integer("snapshot interval"));
   s.touch_tolerance = prm.get_double("chain touch tolerance");
+  s.vibration.touch_tolerance = s.touch_tolerance * s.bed.diameter;
   s.schulz_max_size = std::size_t(prm.get_integer("Schulz fit max size"));
   prm.leave_subsection();
   return s;

@@ -9,11 +9,13 @@
 
 #include "meshfree/assembly.h"
 #include "meshfree/assembly_bed.h"
+#include "meshfree/vibrated_bed.h"
 
 namespace airgrain::meshfree {
 
 struct SceneParameters {
   PlaneBedSettings bed;
+  BedVibration vibration;      // gamma 0: the settled bed is the assembly
   double youngs_modulus = 5e7; // Pa (soft grains: the DEM step follows it)
   double headroom = 6;         // diameters of air above the settled bed
   AssemblySettings assembly;

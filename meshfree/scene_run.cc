@@ -101,6 +101,14 @@ void write_distribution(const ChainStatistics& c, const std::string& path) {
              c.distribution.bead_probability[k]});
 }
 
+void write_vibration_scan(const VibratedBed& v, double frequency, const std::string& path) {
+  SeriesCsv csv(path, {"time", "cycle", "floor_height", "floor_velocity", "mean_grain_velocity_z",
+                       "contacts", "chains", "largest_chain", "chains_of_2_to_20"});
+  for (const VibrationScanRow& r : v.scan)
+    csv.row({r.time, r.time * frequency, r.floor_height, r.floor_velocity, r.mean_velocity_z,
+             double(r.contacts), double(r.chains), double(r.largest), double(r.small_chains)});
+}
+
 // Front view of the bed, grains of the largest chain red, the others grey-blue.
 void write_bed_picture(const DemSystem& dem, const ChainStatistics& c, double width, double height,
                        const std::string& path) {
@@ -193,6 +201,16 @@ int run_scene(const CommandLine& cl) {
   {
     TimerTable::Scope s(timers, t_settle);
     bed = fill_plane_bed(dem, p.bed, 0.2);
+  }
+  VibratedBed shaken;
+  if (p.vibration.gamma > 0) {
+    const int t_shake = timers.add("shaking", TimerTable::Kind::phase,
+                                   "DEM, air off, floor z = A (1 - cos 2 pi f t)");
+    TimerTable::Scope s(timers, t_shake);
+    shaken = vibrate_bed(dem, 0, p.vibration, norm(ds.gravity));
+    write_vibration_scan(shaken, p.vibration.frequency, dir.file("vibration.csv"));
+    for (std::size_t i = 0; i < dem.particles.n_local(); ++i)
+      bed.top = std::max(bed.top, dem.particles.x[i].z + dem.particles.radius[i]);
   }
   dem.walls.clear();
   const double height = bed.top + p.headroom * p.bed.diameter;
@@ -328,6 +346,14 @@ int run_scene(const CommandLine& cl) {
   j.value("width_m", p.bed.width);
   j.value("height_m", height);
   j.value("pressure_difference_Pa", p.assembly.pressure_difference);
+  if (p.vibration.gamma > 0) {
+    j.begin_object("vibration");
+    j.value("Gamma", p.vibration.gamma);
+    j.value("frequency_Hz", p.vibration.frequency);
+    j.value("cycles", p.vibration.cycles);
+    j.value("amplitude_m", shaken.amplitude);
+    j.end_object();
+  }
   j.value("dem_dt_s", ds.dt);
   j.value("air_steps", (long long)assembly.air_steps());
   j.value("regenerations", (long long)assembly.air().regenerations());

@@ -10,3 +10,7 @@ target_compile_definitions(meshfree_chain_scene_test PRIVATE
   AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>"
   AIRGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(meshfree_chain_scene_test airgrain-meshfree)
+airgrain_add_test(meshfree_vibrated_bed_test validation SOURCES vibrated_bed_test.cc LIBS airgrain_meshfree_app)
+target_compile_definitions(meshfree_vibrated_bed_test PRIVATE
+  AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>" AIRGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(meshfree_vibrated_bed_test airgrain-meshfree)
