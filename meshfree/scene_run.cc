@@ -109,6 +109,24 @@ void write_vibration_scan(const VibratedBed& v, double frequency, const std::str
              double(r.contacts), double(r.chains), double(r.largest), double(r.small_chains)});
 }
 
+// The scan as a picture: the largest chain and the chains of 2..20 (share of the grains) and
+// the floor height (share of A) over the cycles, to choose the phase of the take from.
+void write_vibration_plot(const VibratedBed& v, double frequency, std::size_t grains,
+                          const std::string& path) {
+  std::vector<double> cycle, largest, small, floor;
+  for (const VibrationScanRow& r : v.scan) {
+    cycle.push_back(r.time * frequency);
+    largest.push_back(double(r.largest) / double(grains));
+    small.push_back(double(r.small_chains) / double(grains));
+    floor.push_back(r.floor_height / (2 * v.amplitude));
+  }
+  analysis::Plot plot("CHAINS OF THE SHAKEN BED", "CYCLES", "SHARE");
+  plot.add_line(cycle, largest, "LARGEST CHAIN / GRAINS", 0);
+  plot.add_line(cycle, small, "CHAINS OF 2-20 / GRAINS", 1);
+  plot.add_line(cycle, floor, "FLOOR HEIGHT / 2A", 2);
+  plot.write_png(path);
+}
+
 // Front view of the bed, grains of the largest chain red, the others grey-blue.
 void write_bed_picture(const DemSystem& dem, const ChainStatistics& c, double width, double height,
                        const std::string& path) {
@@ -209,6 +227,8 @@ int run_scene(const CommandLine& cl) {
     TimerTable::Scope s(timers, t_shake);
     shaken = vibrate_bed(dem, 0, p.vibration, norm(ds.gravity));
     write_vibration_scan(shaken, p.vibration.frequency, dir.file("vibration.csv"));
+    write_vibration_plot(shaken, p.vibration.frequency, dem.particles.n_local(),
+                         dir.file("vibration.png"));
     for (std::size_t i = 0; i < dem.particles.n_local(); ++i)
       bed.top = std::max(bed.top, dem.particles.x[i].z + dem.particles.radius[i]);
   }

@@ -162,6 +162,7 @@ TEST(VibratedBed, TheSceneTakesAVibratedBedWithChainsOfEverySize) {
             0);
   const std::string json = read(dir / "run.json");
   ASSERT_TRUE(fs::exists(dir / "vibration.csv"));
+  EXPECT_TRUE(fs::exists(dir / "vibration.png"));
   EXPECT_NEAR(json_number(json, "vibration", "Gamma"), 2, 1e-12);
   const double largest = json_number(json, "chains_start", "largest_chain");
   const double fitted = json_number(json, "chains_start", "schulz_chains_fitted");
