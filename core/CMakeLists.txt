@@ -1,6 +1,7 @@
 # core: run-time shared by every executable (parameters, output, checkpoints, progress, timers,
 # effects, images).
 add_library(airgrain_core STATIC
+  checkpoint_files.cc
   command_line.cc
   hdf5_file.cc
   image.cc

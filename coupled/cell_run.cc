@@ -1,5 +1,6 @@
 #include "coupled/cell_run.h"
 
+#include "core/checkpoint_files.h"
 #include "core/constants.h"
 #include "core/exit_codes.h"
 #include "core/hdf5_file.h"
@@ -89,44 +90,6 @@ WatchdogReport watchdog(const CellScene& sc, const CellParameters& p) {
     return {false, buf};
   }
   return {};
-}
-
-std::string latest_checkpoint(const std::string& dir) {
-  std::string best;
-  if (!fs::is_directory(dir)) return best;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".h5" &&
-        (best.empty() || name > fs::path(best).filename().string()))
-      best = e.path().string();
-  }
-  return best;
-}
-
-// The snapshot files `prefix`*.h5 of a run directory written up to the checkpoint time t_ck, as
-// (time, file name) in order; later ones (beyond the checkpoint a restart continues from) are
-// removed.
-std::vector<std::pair<double, std::string>>
-snapshots_up_to(const std::string& dir, const std::string& prefix, double t_ck) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() == ".h5" && name.rfind(prefix, 0) == 0) names.push_back(name);
-  }
-  std::sort(names.begin(), names.end());
-  std::vector<std::pair<double, std::string>> kept;
-  for (const auto& name : names) {
-    double t;
-    {
-      Hdf5File f(dir + "/" + name, Hdf5File::Mode::read);
-      t = f.read_attribute_double("time");
-    }
-    if (t <= t_ck * (1 + 1e-12) + 1e-300)
-      kept.emplace_back(t, name);
-    else
-      fs::remove(dir + "/" + name);
-  }
-  return kept;
 }
 
 // Gamma of a prescribed motion z(t): the largest |z''| over the run, at least its first 0.1 s (a
@@ -321,14 +284,7 @@ void CellRun::write_checkpoint() {
     f.flush();
   }
   commit_file_atomically(path + ".tmp", path);
-  // keep the last two
-  std::vector<std::string> all;
-  for (const auto& e : fs::directory_iterator(cdir)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".h5") all.push_back(e.path());
-  }
-  std::sort(all.begin(), all.end());
-  for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove(all[k]);
+  keep_latest_checkpoints(cdir, 2);
   // Same neighbour list in a continued and a restarted run (bit-identical restart).
   sys.rebuild_neighbors();
 }
