@@ -6,6 +6,7 @@ add_library(airgrain_granular STATIC
   dump_io.cc
   fill.cc
   neighbor_list.cc
+  pair_rolling_springs.cc
   particles.cc
   spatial_sort.cc
   periodic.cc

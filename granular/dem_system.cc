@@ -729,6 +729,7 @@ void DemSystem::compute_forces() {
       p.torque[i] += fluid.torque[i];
     }
   }
+  if (force_hook) force_hook(*this);
 }
 
 void DemSystem::step() {

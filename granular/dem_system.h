@@ -3,6 +3,7 @@
 // velocity-Verlet time loop with the contact laws and friction law chosen at set-up (templates, so
 // the inner loops do not branch on options).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,10 @@ public:
   // Fluid forces on the owned grains (indexed like particles, kept in step with any reordering);
   // set by a fluid solver with fluid.resize(n_local), empty for dry runs.
   FluidLoad fluid;
+  // Optional extra loads, called at the end of every force evaluation (set-up included) with the
+  // contact, wall, gravity and fluid forces in place; it may add to particles.f and .torque (e.g.
+  // granular/pair_rolling_springs.h). Empty by default: nothing is called.
+  std::function<void(DemSystem&)> force_hook;
 
   double time = 0;
   std::int64_t step_count = 0;

@@ -10,3 +10,4 @@ airgrain_add_test(granular_neighbor_list_test unit SOURCES neighbor_list_test.cc
 airgrain_add_test(granular_hard_cases_test validation SOURCES hard_cases_test.cc LIBS airgrain_granular)
 airgrain_add_test(granular_fluid_load_test unit SOURCES fluid_load_test.cc LIBS airgrain_granular)
 airgrain_add_test(granular_fast_path_test validation SOURCES fast_path_test.cc LIBS airgrain_granular)
+airgrain_add_test(granular_rolling_spring_test unit SOURCES rolling_spring_test.cc LIBS airgrain_granular)
