@@ -124,6 +124,7 @@ struct Chain3dModel::Impl {
   std::vector<std::array<types::global_dof_index, 2>> centre_dofs;
   Vector<double> solution;
   bool built = false;
+  double rotation = 0; // relative rotation theta_rel of the clamped end hemispheres [rad]
 
   explicit Impl(const Chain3dSettings& st) : s(st), fe(FE_Q<3>(st.degree), 3), mapping(st.degree) {
     if (s.n_beads < 2 || s.n_beads > 64)
@@ -339,7 +340,14 @@ struct Chain3dModel::Impl {
         if (!outer) continue;
         const unsigned comp = fe.system_to_component_index(i).first;
         c.add_line(d);
-        if (k == last && comp == 1) c.set_inhomogeneity(d, shift);
+        // a rigid rotation w e_z x (X - c_k) of the clamp, w = -/+ theta_rel/2:
+        //   u_x = -w (Y - c_y), u_y = w (X - c_x)
+        const double w = (k == 0 ? -0.5 : 0.5) * rotation;
+        const Point<3>& pt = support.at(d);
+        double u = 0;
+        if (comp == 0) u = -w * pt[1];
+        if (comp == 1) u = w * (pt[0] - centre(k)) + (k == last ? shift : 0.0);
+        if (u != 0) c.set_inhomogeneity(d, u);
       }
     }
   }
@@ -542,6 +550,35 @@ struct Chain3dModel::Impl {
     }
     for (unsigned k = 0; k + 1 < s.n_beads; ++k) {
       Contact3dResult& cr = res.contacts[k];
+      // rolling moment and force centre (see Contact3dResult), reference and deformed
+      {
+        const double cx = mid_plane(k);
+        const double cx_cur =
+            cx + 0.5 * (res.centre_displacement[k][0] + res.centre_displacement[k + 1][0]);
+        const double cy_cur =
+            0.5 * (res.centre_displacement[k][1] + res.centre_displacement[k + 1][1]);
+        double fy = 0, fy_cur = 0, fsum = 0;
+        cr.active_y_min = cr.active_y_max = 0;
+        bool first = true;
+        for (const auto& p : pairs) {
+          if (p.contact != k) continue;
+          const double xb = p.b.p[0], yb = p.b.p[1];
+          const double xb_cur = xb + solution(p.b.d[0]), yb_cur = yb + solution(p.b.d[1]);
+          cr.rolling_moment += 2 * (yb * p.lambda - (xb - cx) * p.tau);
+          cr.rolling_moment_current +=
+              2 * ((yb_cur - cy_cur) * p.lambda - (xb_cur - cx_cur) * p.tau);
+          fy += yb * p.lambda;
+          fy_cur += (yb_cur - cy_cur) * p.lambda;
+          fsum += p.lambda;
+          if (p.state != PairState::open && std::abs(p.b.p[2]) < 1e-9 * s.radius) {
+            cr.active_y_min = first ? yb : std::min(cr.active_y_min, yb);
+            cr.active_y_max = first ? yb : std::max(cr.active_y_max, yb);
+            first = false;
+          }
+        }
+        cr.force_centre_y = fsum > 0 ? fy / fsum : 0;
+        cr.force_centre_y_current = fsum > 0 ? fy_cur / fsum : 0;
+      }
       double r_in = 0, r_pole = std::numeric_limits<double>::max();
       for (const auto& p : pairs) {
         if (p.contact != k) continue;
@@ -661,6 +698,19 @@ const Chain3dResult& Chain3dModel::solve_shift(double shift) {
   if (!impl_->built) throw std::logic_error("Chain3dModel::solve_shift before solve_normal");
   impl_->res.wall_seconds = 0;
   impl_->solve_state(shift, true);
+  return impl_->res;
+}
+
+const Chain3dResult& Chain3dModel::solve_rotation(double theta_rel) {
+  if (!impl_->built) throw std::logic_error("Chain3dModel::solve_rotation before solve_normal");
+  if (impl_->s.n_beads != 2)
+    throw std::invalid_argument("Chain3dModel::solve_rotation needs n_beads = 2");
+  if (impl_->s.air_pressure != 0)
+    throw std::invalid_argument("Chain3dModel::solve_rotation needs air_pressure = 0");
+  impl_->res.wall_seconds = 0;
+  impl_->rotation = theta_rel;
+  impl_->solve_state(0.0, true);
+  impl_->rotation = 0;
   return impl_->res;
 }
 

@@ -68,6 +68,18 @@ struct Contact3dResult {
   double peak_pressure = 0; // p0: nodal force / lumped area at the node on the axis [Pa]
   double stick_radius = 0;  // outermost sticking node [m]
   unsigned n_active = 0, n_stick = 0, n_slip = 0;
+  // Rolling moment about z of the contact forces on bead k+1, taken with the opposite sign
+  // (restoring is positive for a positive relative rotation theta_{k+1} - theta_k):
+  //   M_r = -sum_pairs [ (r_b - c) x f_b ]_z = sum 2 [ (y_b - c_y) lambda - (x_b - c_x) tau ]
+  // with c the contact centre, the mid-point of the bead centres. `rolling_moment` uses the
+  // reference positions (c, r_b undeformed: the moment of linear elasticity);
+  // `rolling_moment_current` the deformed ones (r_b + u_b, c moved with the bead centres) [N m].
+  double rolling_moment = 0, rolling_moment_current = 0;
+  // Force centre of the normal pressure along y, sum y lambda / sum lambda, in the reference
+  // (material) and in the deformed (spatial) configuration, from the contact centre [m].
+  double force_centre_y = 0, force_centre_y_current = 0;
+  // y extent of the pairs in contact on the symmetry plane z = 0 (reference positions) [m].
+  double active_y_min = 0, active_y_max = 0;
 };
 
 struct Chain3dResult {
@@ -101,6 +113,11 @@ public:
 
   const Chain3dResult& solve_normal();
   const Chain3dResult& solve_shift(double shift);
+  // Rolling: rigid rotations -theta_rel/2 of the clamped outer hemisphere of bead 0 and
+  // +theta_rel/2 of bead N-1 about the z axes through their centres (compatible with the symmetry
+  // plane), at the fixed overlap, from the prestressed state with every contact pair sticking or
+  // slipping as in solve_shift (no air load). Needs n_beads = 2 and solve_normal() first.
+  const Chain3dResult& solve_rotation(double theta_rel);
   const Chain3dResult& result() const;
   double bead_centre(unsigned k) const;
   // Displacement, sigma_xx, tau_xy, von Mises, bead index.

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "granular/dem_system.h"
+#include "granular/pair_rolling_springs.h"
 
 namespace airgrain::chain {
 
@@ -55,9 +57,36 @@ ChainDynamicsResult run_chain_dynamics(const ChainDynamicsSettings& s) {
     if (sys.particles.id[i] < n)
       sys.fluid.force[i] =
           s.air_forces.empty() ? Vec3{0, f_air, 0} : s.air_forces.at(sys.particles.id[i]);
+  // Elastic patch: rolling springs on every bead-bead contact (supports included).
+  std::unique_ptr<PairRollingSprings> springs;
+  ChainDynamicsResult res;
+  if (s.rolling_springs) {
+    if (!(s.rolling_stiffness_factor >= 0) || !(s.rolling_limit_coefficient >= 0))
+      throw std::invalid_argument("run_chain_dynamics: rolling stiffness factor and limit >= 0");
+    const double y_eff = effective_youngs_modulus(d.grain_material, d.grain_material);
+    std::vector<RollingSpringPair> pairs;
+    RollingSpringPair p;
+    p.stiffness = chain_rolling_stiffness(s);
+    p.limit_coefficient = s.rolling_limit_coefficient;
+    p.e_eff = y_eff;
+    for (int i = 0; i + 1 < n; ++i) {
+      p.id_i = i, p.id_j = i + 1;
+      pairs.push_back(p);
+    }
+    if (s.supports == EndSupport::fixed_beads) {
+      p.id_i = 0, p.id_j = n;
+      pairs.push_back(p);
+      p.id_i = n - 1, p.id_j = n + 1;
+      pairs.push_back(p);
+    }
+    springs = std::make_unique<PairRollingSprings>(std::move(pairs));
+    sys.force_hook = [&springs](DemSystem& ds) { springs->apply(ds); };
+    const double a = std::sqrt(0.25 * s.diameter * s.overlap);
+    res.rolling_stiffness = p.stiffness;
+    res.rolling_limit = s.rolling_limit_coefficient * a * 4.0 / 3.0 * y_eff * a * s.overlap;
+  }
   sys.setup();
 
-  ChainDynamicsResult res;
   res.dt = s.dt;
   {
     const double y_eff = effective_youngs_modulus(d.grain_material, d.grain_material);
@@ -102,6 +131,8 @@ ChainDynamicsResult run_chain_dynamics(const ChainDynamicsSettings& s) {
   for (long long step = 1; step <= n_steps && sys.time < stop_time; ++step) {
     sys.step();
     gather();
+    if (springs && res.rolling_limit_time < 0 && springs->any_limited())
+      res.rolling_limit_time = sys.time;
     if (!res.yielded && any_sliding()) {
       res.yielded = true;
       res.yield_time = sys.time;
@@ -141,7 +172,20 @@ double chain_time_step_limit(const ChainDynamicsSettings& s) {
   const double kn = 2.0 * effective_youngs_modulus(m, m) * a;
   const double kt = 8.0 * effective_shear_modulus(m, m) * a;
   const double mass = s.material.density * 4.0 / 3.0 * M_PI * r * r * r;
-  return 1.0 / std::sqrt(std::max(kn, 3.5 * kt) / mass);
+  double limit = 1.0 / std::sqrt(std::max(kn, 3.5 * kt) / mass);
+  if (s.rolling_springs && !s.lock_rotation) {
+    const double inertia = 0.4 * mass * r * r;
+    const double kr = chain_rolling_stiffness(s);
+    if (kr > 0) limit = std::min(limit, 1.0 / std::sqrt(kr / inertia));
+  }
+  return limit;
+}
+
+double chain_rolling_stiffness(const ChainDynamicsSettings& s) {
+  Material m = s.material;
+  m.youngs_modulus *= s.modulus_scale;
+  const double a = std::sqrt(0.25 * s.diameter * s.overlap); // R* = R/2 = sigma/4
+  return s.rolling_stiffness_factor * 4.0 / 3.0 * effective_youngs_modulus(m, m) * a * a * a;
 }
 
 } // namespace airgrain::chain

@@ -41,6 +41,16 @@ struct ChainDynamicsSettings {
   // Bead rotation: free (rigid spheres, rolling costs nothing) or locked (the limit of contacts
   // whose finite patch resists rolling: the beads only translate, the contacts stick or slip).
   bool lock_rotation = false;
+  // Elastic patch (Friction/bead rotation = elastic patch): an elastic-plastic rolling spring
+  // (granular/rolling_spring.h) at every bead-bead contact, supports included,
+  //   M_r <- M_r - k_r (omega_i - omega_j)_t dt,  |M_r| <= M_max = c a F_n,
+  // with k_r = rolling_stiffness_factor (4/3) E* a^3 at the initial overlap (the tilted flat punch
+  // held in place, = F_n R* for Hertz; vms_chain/hertz.h, docs/chain.md Sec. 4) and the cap from
+  // the current overlap, c = rolling_limit_coefficient (1/3: lift-off of the tilted flat punch;
+  // 0: no cap). Not applied to wall supports.
+  bool rolling_springs = false;
+  double rolling_stiffness_factor = 1;
+  double rolling_limit_coefficient = 1.0 / 3.0;
   // Contact modulus relative to Hertz: F_n = modulus_scale (4/3) E* sqrt(R* delta) delta (1 for
   // the rigid-bead Hertz chain; F_FE/F_Hertz at the overlap for the FE-informed chain).
   double modulus_scale = 1.0;
@@ -56,6 +66,11 @@ struct ChainDynamicsResult {
   double chain_lifetime = -1; // t_chain: first time a contact opens [s]
   int breach_contact = -1;
   bool unstable = false; // non-finite state or an overlap above 5 % of sigma
+  // elastic patch: the rolling stiffness in use and the first time a rolling spring reached its
+  // cap (-1: never)
+  double rolling_stiffness = 0;   // k_r [N m / rad]
+  double rolling_limit = 0;       // M_max at the initial overlap [N m]
+  double rolling_limit_time = -1; // [s]
   double wall_seconds = 0;
   long long steps = 0;
   double dt = 0;
@@ -71,6 +86,11 @@ ChainDynamicsResult run_chain_dynamics(const ChainDynamicsSettings& s);
 // of the Hertz normal stiffness k_n = 2 E* a and the Mindlin spring acting on translation and
 // rotation together, k_t (1/m + R^2/I) m = 3.5 k_t (I = 2/5 m R^2); Verlet is stable for
 // dt < 2 / omega_max = 1 / sqrt(k / m). Evaluated at the initial overlap (the static contacts).
+// With rolling springs also the rotational chain of inertias I joined by k_r: dt < 1 / sqrt(k_r/I).
 double chain_time_step_limit(const ChainDynamicsSettings& s);
+
+// k_r = rolling_stiffness_factor (4/3) E* a^3 of the elastic patch at the initial overlap, with the
+// modulus scale applied [N m / rad].
+double chain_rolling_stiffness(const ChainDynamicsSettings& s);
 
 } // namespace airgrain::chain

@@ -104,9 +104,18 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("static friction", "0.6", Patterns::Double(0), "mu_s");
   prm.declare_entry("dynamic friction", "0.47", Patterns::Double(0), "mu_d");
   prm.declare_entry("decay coefficient", "10", Patterns::Double(0), "C of Eq. (1) [s/m]");
-  prm.declare_entry("bead rotation", "free", Patterns::Selection("free|locked"),
+  prm.declare_entry("bead rotation", "free", Patterns::Selection("free|locked|elastic patch"),
                     "free: rigid spheres that roll on each other at no cost; locked: the limit of "
-                    "contacts whose finite patch resists rolling (beads only translate)");
+                    "contacts whose finite patch resists rolling (beads only translate); elastic "
+                    "patch: an elastic-plastic rolling spring at every bead-bead contact, "
+                    "k_r = factor (4/3) E* a^3 (the tilted flat punch held in place), capped at "
+                    "M_max = c a F_n (docs/chain.md Sec. 4)");
+  prm.declare_entry("rolling stiffness factor", "1", Patterns::Double(0),
+                    "elastic patch: k_r in units of (4/3) E* a^3 at the initial overlap (1: the "
+                    "flat punch, which the 3D Galerkin contact gives, docs/chain.md Sec. 8)");
+  prm.declare_entry("rolling limit coefficient", "0.333333333333", Patterns::Double(0),
+                    "elastic patch: c of the cap M_max = c a F_n of the current overlap (1/3: "
+                    "lift-off of the tilted flat punch; 0: no cap)");
   prm.declare_entry("rolling friction", "0", Patterns::Double(0),
                     "mu_r of granular/'s constant-torque rolling resistance (0: off)");
   prm.leave_subsection();
@@ -254,6 +263,9 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     reject_parameter(file, "Friction/dynamic friction", text(dynamics.velocity_weakening.mu_d),
                      "at most the static friction " + text(dynamics.velocity_weakening.mu_s));
   dynamics.lock_rotation = prm.get("bead rotation") == "locked";
+  dynamics.rolling_springs = prm.get("bead rotation") == "elastic patch";
+  dynamics.rolling_stiffness_factor = prm.get_double("rolling stiffness factor");
+  dynamics.rolling_limit_coefficient = prm.get_double("rolling limit coefficient");
   dynamics.rolling_friction = prm.get_double("rolling friction");
   prm.leave_subsection();
 

@@ -322,13 +322,25 @@ int ChainRun::run_chain_study() {
   figure("breakage_steps", double(dyn.steps));
   figure("breakage_wall_seconds", dyn.wall_seconds);
   figure("fe_informed_total_wall_seconds", dyn.wall_seconds + res.wall_seconds);
+  if (d.rolling_springs) {
+    figure("rolling_stiffness_N_m_per_rad", dyn.rolling_stiffness);
+    figure("rolling_limit_N_m", dyn.rolling_limit);
+    figure("rolling_limit_time_s", dyn.rolling_limit_time);
+  }
   if (!quiet)
     std::cerr << "breakage: "
               << (dyn.yielded ? "yield at " + num(dyn.yield_time) + " s" : "no slip") << ", "
               << (dyn.breached ? "t_chain = " + num(dyn.chain_lifetime) + " s at contact " +
                                      std::to_string(dyn.breach_contact)
                                : std::string("no breach"))
-              << " (" << dyn.steps << " steps, " << dyn.wall_seconds << " s)\n";
+              << " (" << dyn.steps << " steps, " << dyn.wall_seconds << " s)"
+              << (d.rolling_springs
+                      ? "; rolling springs k_r = " + num(dyn.rolling_stiffness) +
+                            " N m, first at the cap " +
+                            (dyn.rolling_limit_time < 0 ? std::string("never")
+                                                        : num(dyn.rolling_limit_time) + " s")
+                      : std::string())
+              << "\n";
   if (dyn.unstable) {
     write_manifest();
     std::cerr << "airgrain-chain: the chain state became non-finite or overlapped > 5 % sigma\n";
@@ -495,6 +507,8 @@ int ChainRun::run_chain_3d() {
   two.air_pressure = 0;
   two.friction = 1e3;
   double k_n = 0, k_n_centres = 0, k_t = 0, a_two = 0, wall_two = 0;
+  double k_r = 0, k_r_secant = 0, rolling_current = 0, rolling_linearity = 0, liftoff_theta = -1,
+         f_two = 0;
   {
     auto sc = timers_.scope(t_fc);
     double f[2], alpha[2];
@@ -512,12 +526,50 @@ int ChainRun::run_chain_3d() {
     k_n_centres = (f[1] - f[0]) / (alpha[1] - alpha[0]);
     Chain3dModel m(two);
     const Chain3dResult& r0 = m.solve_normal();
-    a_two = r0.contacts[0].contact_radius;
+    const Contact3dResult c0 = r0.contacts[0]; // a copy: the next solves overwrite r0
+    a_two = c0.contact_radius;
     wall_two = r0.wall_seconds;
     const Chain3dResult& r1 = m.solve_shift(1e-5 * s.radius);
     k_t = std::abs(r1.contacts[0].tangential_force) /
           (r1.centre_displacement[1][1] - r1.centre_displacement[0][1]);
     wall_two += r1.wall_seconds;
+    // Rolling: opposite rotations -/+ theta_rel/2 of the clamped hemispheres, which carry the
+    // contact material along by s = theta_rel R / 2; s / a = 0.05 ... 0.4.
+    SeriesCsv csv(dir_->file("rolling_3d.csv"),
+                  {"theta_rel [rad]", "material shift / a", "rolling moment [N m]",
+                   "rolling moment, deformed configuration [N m]", "force centre / a",
+                   "force centre, deformed / a", "trailing edge / a", "leading edge / a",
+                   "pairs in contact", "normal force [N]", "wall seconds"});
+    const double a0 = c0.contact_radius;
+    csv.row({0.0, 0.0, 0.0, 0.0, 0.0, 0.0, c0.active_y_min / a0, c0.active_y_max / a0,
+             double(c0.n_active), c0.normal_force, 0.0});
+    for (const double shift : {0.05, 0.1, 0.2, 0.4}) {
+      const double th = 2 * shift * a0 / s.radius;
+      const Chain3dResult& rr = m.solve_rotation(th);
+      const Contact3dResult& c = rr.contacts[0];
+      if (!rr.converged) {
+        std::cerr << "airgrain-chain: the 3D rolling active set did not settle\n";
+        return exit_numerical_instability;
+      }
+      csv.row({th, shift, c.rolling_moment, c.rolling_moment_current, c.force_centre_y / a0,
+               c.force_centre_y_current / a0, c.active_y_min / a0, c.active_y_max / a0,
+               double(c.n_active), c.normal_force, rr.wall_seconds});
+      // k_r from the 0.2 a shift (the smallest shifts move the nodal pressure in node steps), at
+      // the prestress load: the linearised gap g0 - theta y closes the overlap by a further s^2/R,
+      // a second-order rise of F_n by 0.75 (s/a)^2 that the moment F_n s carries along, so
+      //   k_r = (M_r / theta_rel) F_n(0) / F_n(theta_rel);
+      // linearity: the same at 0.4 a over 0.2 a
+      const double k_here = c.rolling_moment / th * (c0.normal_force / c.normal_force);
+      if (shift == 0.2) {
+        k_r = k_here;
+        k_r_secant = c.rolling_moment / th;
+        rolling_current = c.rolling_moment_current / c.rolling_moment;
+      }
+      if (shift == 0.4) rolling_linearity = k_here / k_r;
+      if (liftoff_theta < 0 && c.active_y_min > c0.active_y_min) liftoff_theta = th;
+      wall_two += rr.wall_seconds;
+    }
+    f_two = c0.normal_force;
   }
   const double k_hertz = pair.normal_stiffness(s.overlap);
   const double kt_granular = 8.0 *
@@ -531,12 +583,23 @@ int ChainRun::run_chain_3d() {
   figure("3d_granular_tangential_stiffness_N_per_m", kt_granular);
   figure("3d_mindlin_tangential_stiffness_fe_radius_N_per_m", kt_mindlin);
   figure("3d_two_bead_wall_seconds", wall_two);
+  figure("3d_fe_rolling_stiffness_N_m_per_rad", k_r);
+  figure("3d_fe_rolling_moment_over_theta_at_0p2a_N_m_per_rad", k_r_secant);
+  figure("3d_flat_punch_rolling_stiffness_N_m_per_rad", pair.rolling_stiffness(s.overlap));
+  figure("3d_fe_rolling_stiffness_over_flat_punch", k_r / pair.rolling_stiffness(s.overlap));
+  figure("3d_fe_rolling_stiffness_over_force_r_eff", k_r / (f_two * pair.r_eff));
+  figure("3d_fe_rolling_stiffness_at_0p4a_over_0p2a", rolling_linearity);
+  figure("3d_rolling_moment_deformed_over_reference", rolling_current);
+  figure("3d_rolling_first_trailing_liftoff_theta_rad", liftoff_theta);
+  figure("3d_flat_punch_liftoff_moment_N_m", pair.flat_punch_liftoff_moment(s.overlap));
   if (!cl_.quiet)
     std::cerr << "3d: F = " << pre.contacts[0].normal_force << " N, worst a err " << 100 * worst_a
               << " %, worst p0 err " << 100 * worst_p << " %; air load: max |T|/(mu F) "
               << worst_ratio << ", " << slipping << " slipping pairs; k_n FE/Hertz "
               << k_n / k_hertz << " (centres " << k_n_centres / k_hertz << "), k_t FE/granular "
-              << k_t / kt_granular << "\n";
+              << k_t / kt_granular << ", k_r FE/flat punch "
+              << k_r / pair.rolling_stiffness(s.overlap) << " (deformed-configuration moment "
+              << rolling_current << " of it)\n";
   return exit_done;
 }
 
@@ -595,7 +658,8 @@ int ChainRun::run_lifetime_sweep() {
   auto sweep = [&](const std::string& stem, const std::vector<double>& values, bool pressure) {
     SeriesCsv csv(dir_->file(stem + ".csv"),
                   {pressure ? "pressure difference [Pa]" : "overlap / sigma", "chain lifetime [s]",
-                   "yield time [s]", "breach contact", "steps", "wall seconds"});
+                   "yield time [s]", "breach contact", "steps", "wall seconds",
+                   "rolling limit time [s]"});
     std::vector<double> x, y;
     for (const double v : values) {
       ChainDynamicsSettings d = p_.dynamics;
@@ -612,7 +676,7 @@ int ChainRun::run_lifetime_sweep() {
         r = run_chain_dynamics(d);
       }
       csv.row({v, r.breached ? r.chain_lifetime : -1.0, r.yielded ? r.yield_time : -1.0,
-               double(r.breach_contact), double(r.steps), r.wall_seconds});
+               double(r.breach_contact), double(r.steps), r.wall_seconds, r.rolling_limit_time});
       if (r.breached) {
         x.push_back(v);
         y.push_back(1e3 * r.chain_lifetime);

@@ -40,6 +40,22 @@ struct HertzContactPair {
   }
   // Normal contact stiffness dF/d delta = 2 E* a (Johnson Eq. (4.24) differentiated).
   double normal_stiffness(double delta) const { return 2.0 * e_eff * contact_radius(delta); }
+  // Rolling (tilting) stiffness of a circular patch of radius a held in place: a rigid flat punch
+  // tilted on a half-space, M = 8 G a^3 theta / (3 (1 - nu)) = (4/3) E/(1 - nu^2) a^3 theta (the
+  // static rocking stiffness of a rigid circular footing, Borowicka 1943), the compliances of two
+  // bodies adding: M = (4/3) E* a^3 theta_rel. For a Hertz contact (4/3) E* a^3 = F R*: it is the
+  // moment of the Hertz pressure carried along by the material by the shift theta_rel R* of the
+  // rolling surfaces (docs/chain.md, Sec. 8).
+  double rolling_stiffness(double delta) const {
+    const double a = contact_radius(delta);
+    return 4.0 / 3.0 * e_eff * a * a * a;
+  }
+  // Lift-off of the patch edge of a flat punch tilted under the load F (the tilt pressure
+  // 3 M y / (2 pi a^3 sqrt(a^2 - r^2)) cancels the punch pressure F / (2 pi a sqrt(a^2 - r^2)) at
+  // y = -a): M = F a / 3. A Hertz pressure vanishes at the edge, so there the edge lifts at once.
+  double flat_punch_liftoff_moment(double delta) const {
+    return force(delta) * contact_radius(delta) / 3.0;
+  }
 };
 
 // Mindlin (1949): tangential stiffness of a Hertz contact of identical spheres at no slip,
