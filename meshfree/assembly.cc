@@ -34,18 +34,25 @@ AirGrainAssembly::AirGrainAssembly(DemSystem& dem, const AssemblySettings& s)
   const double h = cs.spacing;
   if (settings_.gauzes) {
     if (settings_.ceiling <= 0) settings_.ceiling = cs.box[1] - h;
-    if (!(settings_.floor >= 0 && settings_.ceiling > settings_.floor))
-      throw std::invalid_argument("AirGrainAssembly: need 0 <= floor < ceiling <= box height");
-    dem.walls.push_back(Wall::plane("gauze (floor)", {0, 0, settings_.floor}, {0, 0, 1}));
-    dem.walls.push_back(Wall::plane("gauze (top)", {0, 0, settings_.ceiling}, {0, 0, -1}));
+    const bool present = std::any_of(dem.walls.begin(), dem.walls.end(),
+                                     [](const Wall& w) { return w.name == "gauze (floor)"; });
+    if (!present) add_gauzes(dem, settings_);
   }
   dem.fluid.resize(n);
-  dem.setup();
+  dem.setup(settings_.keep_dem_forces);
   dt_air_ = std::min(settings_.max_air_dt, std::max(settings_.flow.dt, dem.settings.dt));
   k_ = std::max(1, int(std::lround(dt_air_ / dem.settings.dt)));
   dt_air_ = k_ * dem.settings.dt;
   settings_.flow.dt = dt_air_;
   air_ = std::make_unique<MovingGrainFlow<2>>(settings_.cloud, settings_.flow, gather());
+}
+
+void add_gauzes(DemSystem& dem, const AssemblySettings& s) {
+  const double ceiling = s.ceiling > 0 ? s.ceiling : s.cloud.cloud.box[1] - s.cloud.cloud.spacing;
+  if (!(s.floor >= 0 && ceiling > s.floor))
+    throw std::invalid_argument("AirGrainAssembly: need 0 <= floor < ceiling <= box height");
+  dem.walls.push_back(Wall::plane("gauze (floor)", {0, 0, s.floor}, {0, 0, 1}));
+  dem.walls.push_back(Wall::plane("gauze (top)", {0, 0, ceiling}, {0, 0, -1}));
 }
 
 std::vector<Grain<2>> AirGrainAssembly::gather() const {
@@ -84,6 +91,24 @@ void AirGrainAssembly::set_air_dt(double dt) {
   k_ = std::max(1, int(std::lround(dt / dem_.settings.dt)));
   dt_air_ = k_ * dem_.settings.dt;
   air_->set_time_step(dt_air_);
+}
+
+AirCheckpoint AirGrainAssembly::checkpoint() const {
+  AirCheckpoint c;
+  c.generated_at = air_->generated_at();
+  c.air = air_->state();
+  c.dt_air = dt_air_;
+  c.air_steps = air_steps_;
+  return c;
+}
+
+void AirGrainAssembly::restore(const AirCheckpoint& c) {
+  k_ = std::max(1, int(std::lround(c.dt_air / dem_.settings.dt)));
+  dt_air_ = k_ * dem_.settings.dt;
+  settings_.flow.dt = dt_air_;
+  air_ = std::make_unique<MovingGrainFlow<2>>(settings_.cloud, settings_.flow, c.generated_at);
+  air_->restore(c.air);
+  air_steps_ = c.air_steps;
 }
 
 AirStepReport AirGrainAssembly::step() {

@@ -17,8 +17,15 @@ int main(int argc, char** argv) {
       std::cout << command_line_usage("airgrain-meshfree");
       return exit_done;
     }
-    if (!cl.case_file.empty() && meshfree::is_scene_case(cl.case_file))
-      return meshfree::run_scene(cl);
+    // --restart DIR without a case file: the scene's parameters are DIR/parameters.prm
+    const std::string file = !cl.case_file.empty() || cl.restart_dir.empty()
+                                 ? cl.case_file
+                                 : cl.restart_dir + "/parameters.prm";
+    if (!file.empty() && meshfree::is_scene_case(file)) return meshfree::run_scene(cl);
+    if (!cl.restart_dir.empty())
+      throw InputError("command line", "--restart", cl.restart_dir,
+                       "the run directory of a mesh-free scene (subsection Assembly); the "
+                       "accuracy study has no checkpoints");
     return meshfree::run_study(cl);
   } catch (const InputError& e) {
     std::cerr << "airgrain-meshfree: " << e.what() << "\n"

@@ -66,6 +66,10 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "budget in wall seconds for the air-grain stage (0: none); the run stops at "
                     "the first air step beyond it and states the cost to reach the end time");
   prm.declare_entry("snapshot interval", "10", Integer(1), "air steps between snapshots");
+  prm.declare_entry("checkpoint interval", "10", Integer(0),
+                    "air steps between checkpoints (checkpoints/, the newest two kept; one is "
+                    "also written when the run stops on its budget, end time or a signal); "
+                    "continue with --restart DIR; 0: none");
   prm.declare_entry("chain touch tolerance", "0.02", Double(0, 1),
                     "grains whose gap is below this fraction of the mean diameter are bonded in "
                     "a chain (besides those in contact)");
@@ -117,6 +121,7 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.max_air_steps = prm.get_integer("max air steps");
   s.wall_budget = prm.get_double("wall time budget");
   s.snapshot_interval = int(prm.get_integer("snapshot interval"));
+  s.checkpoint_interval = int(prm.get_integer("checkpoint interval"));
   s.touch_tolerance = prm.get_double("chain touch tolerance");
   s.vibration.touch_tolerance = s.touch_tolerance * s.bed.diameter;
   s.schulz_max_size = std::size_t(prm.get_integer("Schulz fit max size"));

@@ -24,6 +24,7 @@ struct SceneParameters {
   long long max_air_steps = 0;      // 0: no limit
   double wall_budget = 0;           // s; 0: no limit
   int snapshot_interval = 10;       // air steps
+  int checkpoint_interval = 10;     // air steps; 0: no checkpoints
   double touch_tolerance = 0.02;    // chains: gap below this fraction of the mean diameter bonds
   std::size_t schulz_max_size = 20; // Schulz fit of the chains of 2 ... this many grains
 };

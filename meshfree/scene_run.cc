@@ -14,6 +14,7 @@
 #include "analysis/plot.h"
 #include "analysis/schulz_fit.h"
 #include "analysis/snapshot.h"
+#include "core/checkpoint_files.h"
 #include "core/exit_codes.h"
 #include "core/hdf5_file.h"
 #include "core/image.h"
@@ -24,6 +25,7 @@
 #include "core/run_directory.h"
 #include "core/run_manifest.h"
 #include "core/series_csv.h"
+#include "core/signals.h"
 #include "core/timers.h"
 #include "core/xdmf.h"
 #include "granular/dem_state_io.h"
@@ -164,6 +166,67 @@ void write_air_snapshot(const MovingGrainFlow<2>& air, double time, const std::s
   f.write("/kind", kind);
 }
 
+// The air part of a checkpoint (assembly.h's AirCheckpoint) under /air/: 2D fields as N x 3
+// (x, 0, z) like the snapshots.
+void write_plane_field(Hdf5File& f, const std::string& name,
+                       const std::array<Eigen::VectorXd, 2>& u) {
+  std::vector<Vec3> v(std::size_t(u[0].size()));
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {u[0][i], 0, u[1][i]};
+  f.write(name, v);
+}
+
+std::array<Eigen::VectorXd, 2> read_plane_field(const Hdf5File& f, const std::string& name) {
+  const std::vector<Vec3> v = f.read_vec3(name);
+  std::array<Eigen::VectorXd, 2> u;
+  for (int k = 0; k < 2; ++k) u[k].resize(Eigen::Index(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    u[0][Eigen::Index(i)] = v[i].x;
+    u[1][Eigen::Index(i)] = v[i].z;
+  }
+  return u;
+}
+
+void write_air_checkpoint(const AirCheckpoint& c, Hdf5File& f) {
+  std::vector<Vec3> centre;
+  std::vector<double> radius;
+  for (const Grain<2>& g : c.generated_at) {
+    centre.push_back({g.centre[0], 0, g.centre[1]});
+    radius.push_back(g.radius);
+  }
+  f.write("/air/generated_centre", centre);
+  f.write("/air/generated_radius", radius);
+  write_plane_field(f, "/air/velocity", c.air.u);
+  if (c.air.steps > 0) write_plane_field(f, "/air/previous_velocity", c.air.u_old);
+  f.write("/air/pressure", std::vector<double>(c.air.p.data(), c.air.p.data() + c.air.p.size()));
+  f.write_attribute("air_time", c.air.time);
+  f.write_attribute("air_bdf_steps", std::int64_t(c.air.steps));
+  f.write_attribute("regenerations", std::int64_t(c.air.regenerations));
+  f.write_attribute("air_dt", c.dt_air);
+  f.write_attribute("air_steps", std::int64_t(c.air_steps));
+}
+
+AirCheckpoint read_air_checkpoint(const Hdf5File& f) {
+  AirCheckpoint c;
+  const std::vector<Vec3> centre = f.read_vec3("/air/generated_centre");
+  const std::vector<double> radius = f.read_doubles("/air/generated_radius");
+  for (std::size_t g = 0; g < centre.size() && g < radius.size(); ++g) {
+    Grain<2> q;
+    q.centre = Point<2>(centre[g].x, centre[g].z);
+    q.radius = radius[g];
+    c.generated_at.push_back(q);
+  }
+  c.air.u = read_plane_field(f, "/air/velocity");
+  const std::vector<double> p = f.read_doubles("/air/pressure");
+  c.air.p = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
+  c.air.time = f.read_attribute_double("air_time");
+  c.air.steps = int(f.read_attribute_int64("air_bdf_steps"));
+  if (c.air.steps > 0) c.air.u_old = read_plane_field(f, "/air/previous_velocity");
+  c.air.regenerations = int(f.read_attribute_int64("regenerations"));
+  c.dt_air = f.read_attribute_double("air_dt");
+  c.air_steps = f.read_attribute_int64("air_steps");
+  return c;
+}
+
 double dem_time_step(const SceneParameters& p, const Material& m) {
   const double r = 0.5 * (p.bed.diameter - p.bed.spread);
   const double mass = p.bed.density * 4.0 / 3.0 * M_PI * r * r * r;
@@ -182,17 +245,31 @@ int run_scene(const CommandLine& cl) {
     print_parameter_documentation(prm, std::cout);
     return exit_done;
   }
-  parse_parameters(prm, cl.case_file, cl.overrides);
-  const SceneParameters p = read_scene_parameters(prm, cl.case_file);
-  const std::string out = cl.output_dir.empty() ? "meshfree-scene" : cl.output_dir;
-  const auto policy = cl.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh;
+  // --restart DIR: the parameters of DIR (unless a case file is given; --set may change e.g. the
+  // end time or the budget), its newest checkpoint, and the outputs continued in DIR
+  const bool restart = !cl.restart_dir.empty();
+  std::string file = cl.case_file;
+  if (restart) {
+    RunDirectory::check_usable(cl.restart_dir, RunDirectory::Policy::restart);
+    if (file.empty()) file = cl.restart_dir + "/parameters.prm";
+  }
+  parse_parameters(prm, file, cl.overrides);
+  const SceneParameters p = read_scene_parameters(prm, file);
+  const std::string out =
+      restart ? cl.restart_dir : (cl.output_dir.empty() ? "meshfree-scene" : cl.output_dir);
+  const auto policy =
+      restart ? RunDirectory::Policy::restart
+              : (cl.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh);
   RunDirectory::check_usable(out, policy);
+  const std::string checkpoint_file = restart ? latest_checkpoint(out + "/checkpoints") : "";
+  if (restart && checkpoint_file.empty())
+    throw InputError("command line", "--restart", out,
+                     "a mesh-free scene run directory with checkpoints/checkpoint_*.h5");
   RunDirectory dir(out, policy);
   dir.subdirectory("snapshots");
   write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
   const Stopwatch wall;
   TimerTable timers;
-  const int t_settle = timers.add("settling", TimerTable::Kind::phase, "DEM, air off");
   const int t_air = timers.add("air (mesh-free VMS)", TimerTable::Kind::effect,
                                "BDF2 Navier-Stokes on the node cloud, Picard, UMFPACK");
   const int t_regen =
@@ -214,14 +291,25 @@ int run_scene(const CommandLine& cl) {
   dem.periodic.periodic[0] = true;
   dem.periodic.lo = {0, -1, -1};
   dem.periodic.hi = {p.bed.width, 1, 1};
-  dem.walls.push_back(Wall::plane("settling floor", {0, 0, p.bed.floor}, {0, 0, 1}));
   PlaneBed bed;
-  {
+  VibratedBed shaken;
+  double t0 = 0, height = 0; // DEM time at the start of the air, height of the air's box
+  if (restart) {
+    Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
+    t0 = f.read_attribute_double("scene_start_time");
+    height = f.read_attribute_double("box_height");
+    AssemblySettings as = p.assembly;
+    as.cloud.cloud.box = Point<2>(p.bed.width, height);
+    as.floor = p.bed.floor;
+    add_gauzes(dem, as); // the checkpoint's wall contacts refer to them
+    read_checkpoint_state(f, dem);
+  } else {
+    dem.walls.push_back(Wall::plane("settling floor", {0, 0, p.bed.floor}, {0, 0, 1}));
+    const int t_settle = timers.add("settling", TimerTable::Kind::phase, "DEM, air off");
     TimerTable::Scope s(timers, t_settle);
     bed = fill_plane_bed(dem, p.bed, 0.2);
   }
-  VibratedBed shaken;
-  if (p.vibration.gamma > 0) {
+  if (!restart && p.vibration.gamma > 0) {
     const int t_shake = timers.add("shaking", TimerTable::Kind::phase,
                                    "DEM, air off, floor z = A (1 - cos 2 pi f t)");
     TimerTable::Scope s(timers, t_shake);
@@ -232,13 +320,22 @@ int run_scene(const CommandLine& cl) {
     for (std::size_t i = 0; i < dem.particles.n_local(); ++i)
       bed.top = std::max(bed.top, dem.particles.x[i].z + dem.particles.radius[i]);
   }
-  dem.walls.clear();
-  const double height = bed.top + p.headroom * p.bed.diameter;
+  if (!restart) {
+    dem.walls.clear();
+    height = bed.top + p.headroom * p.bed.diameter;
+    t0 = dem.time;
+  }
   AssemblySettings as = p.assembly;
   as.cloud.cloud.box = Point<2>(p.bed.width, height);
   as.floor = p.bed.floor;
-  const double t0 = dem.time;
+  as.keep_dem_forces = restart;
   AirGrainAssembly assembly(dem, as);
+  if (restart) {
+    TimerTable::Scope s(timers, t_out);
+    Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
+    assembly.restore(read_air_checkpoint(f));
+  }
+  install_interrupt_handlers();
   double weight = 0;
   for (std::size_t i = 0; i < dem.particles.n_local(); ++i) weight += dem.particles.mass[i] * 9.81;
 
@@ -275,7 +372,45 @@ int run_scene(const CommandLine& cl) {
     write_bed_picture(dem, c, p.bed.width, height, dir.file("bed_" + tag + ".png"));
     return c;
   };
-  const ChainStatistics start = analyse(snapshot(), "start");
+  ChainStatistics start;
+  if (restart) {
+    // the snapshots up to the checkpoint stay (later ones go); the start's chains are those of
+    // the first snapshot, whose files (chains_start.csv, bed_start.png) the first run wrote
+    TimerTable::Scope s(timers, t_out);
+    for (const auto& [t, name] : snapshots_up_to(dir.file("snapshots"), "particles_", dem.time))
+      particle_snaps.push_back({t - t0, "snapshots/" + name, dem.particles.n_local()});
+    for (const auto& [t, name] : snapshots_up_to(dir.file("snapshots"), "air_", dem.time - t0)) {
+      Hdf5File f(dir.file("snapshots/" + name), Hdf5File::Mode::read);
+      air_snaps.push_back({t, "snapshots/" + name, f.read_doubles("/pressure").size()});
+    }
+    if (particle_snaps.empty())
+      throw InputError(out, "snapshots/particles_000000.h5", "(missing)",
+                       "the first snapshot of the run being restarted");
+    start = chain_statistics(dir.file(particle_snaps.front().h5_file), p);
+  } else {
+    start = analyse(snapshot(), "start");
+  }
+  // checkpoints/checkpoint_<air step>.h5: the DEM's state, the air's and the scene's; the newest
+  // two are kept
+  auto write_checkpoint = [&]() {
+    TimerTable::Scope s(timers, t_out);
+    const std::string cdir = dir.subdirectory("checkpoints");
+    char name[64];
+    std::snprintf(name, sizeof name, "/checkpoint_%09lld.h5", (long long)assembly.air_steps());
+    const std::string path = cdir + name;
+    {
+      Hdf5File f(path + ".tmp", Hdf5File::Mode::create);
+      write_checkpoint_state(f, dem);
+      f.write_attribute("scene_start_time", t0);
+      f.write_attribute("box_height", height);
+      write_air_checkpoint(assembly.checkpoint(), f);
+      f.flush();
+    }
+    commit_file_atomically(path + ".tmp", path);
+    keep_latest_checkpoints(cdir, 2);
+    // the same neighbour list in a continued and a restarted run (bit-identical restart)
+    dem.rebuild_neighbors();
+  };
   if (!cl.quiet)
     std::printf("airgrain-meshfree scene: %zu grains (width %.4g m, bed top %.4g m, settled in "
                 "%.3g s), %zu air nodes, dt %.3g s (DEM), %.3g s (air); largest chain %zu\n",
@@ -284,7 +419,8 @@ int run_scene(const CommandLine& cl) {
 
   SeriesCsv series(dir.file("series.csv"),
                    {"time", "air_dt", "dem_steps", "picard", "regenerated", "courant",
-                    "grain_shift", "air_force_over_weight", "bed_top", "air_nodes"});
+                    "grain_shift", "air_force_over_weight", "bed_top", "air_nodes"},
+                   restart, dem.time - t0);
   const long long max_steps = p.max_air_steps > 0 ? p.max_air_steps : (1LL << 60);
   const long long steps_estimate =
       std::max<long long>(1, std::llround(p.end_time / assembly.air_dt()));
@@ -299,6 +435,10 @@ int run_scene(const CommandLine& cl) {
     }
     if (p.wall_budget > 0 && loop.seconds() > p.wall_budget) {
       stop = "wall-time budget reached";
+      break;
+    }
+    if (pending_interrupt()) {
+      stop = "interrupted";
       break;
     }
     AirStepReport r;
@@ -317,8 +457,13 @@ int run_scene(const CommandLine& cl) {
                 r.regenerated ? 1.0 : 0.0, r.courant, r.grain_shift,
                 assembly.total_air_force_z() / weight, top, double(assembly.air().cloud().size())});
     if (assembly.air_steps() % p.snapshot_interval == 0) snapshot();
+    if (p.checkpoint_interval > 0 && assembly.air_steps() % p.checkpoint_interval == 0)
+      write_checkpoint();
     progress.update(assembly.air_steps(), dem.time - t0, dem.particles.n_local());
   }
+  const bool unstable = stop.rfind("numerical instability", 0) == 0;
+  // never checkpoint a bad state: after an instability the last periodic checkpoint stays
+  if (!unstable && p.checkpoint_interval > 0) write_checkpoint();
   progress.finish();
   timers.add_time(t_air, assembly.air().flow_seconds());
   timers.add_time(t_regen, assembly.air().regeneration_seconds());
@@ -361,6 +506,7 @@ int run_scene(const CommandLine& cl) {
   j.value("program", "airgrain-meshfree (scene)");
   j.value("host", host_name());
   j.value("stop", stop);
+  if (restart) j.value("restarted_from", checkpoint_file);
   j.value("grains", (long long)dem.particles.n_local());
   j.value("air_nodes", (long long)assembly.air().cloud().size());
   j.value("width_m", p.bed.width);
@@ -419,7 +565,10 @@ int run_scene(const CommandLine& cl) {
     }
     std::cout << timers.report(wall.seconds());
   }
-  return stop.rfind("numerical instability", 0) == 0 ? exit_numerical_instability : exit_done;
+  if (!unstable && stop != "end time reached" && p.checkpoint_interval > 0 && !cl.quiet)
+    std::printf("checkpoint written; continue with --restart %s\n", out.c_str());
+  if (stop == "interrupted") return exit_code_for_signal(pending_interrupt());
+  return unstable ? exit_numerical_instability : exit_done;
 }
 
 } // namespace airgrain::meshfree

@@ -84,6 +84,10 @@ public:
   const FlowSettings& settings() const { return settings_; }
   // e.g. a new density for a Reynolds-number sweep; takes effect at the next advance()
   void set_settings(const FlowSettings& s) { settings_ = s; }
+  // The BDF2 history u^{n-1} (checkpoint and restart: with u, p, time, steps and it restored,
+  // the next advance() is the one an uninterrupted run takes).
+  const std::array<Eigen::VectorXd, dim>& previous_velocity() const { return u_old_; }
+  void set_previous_velocity(const std::array<Eigen::VectorXd, dim>& u_old) { u_old_ = u_old; }
 
 private:
   Point<dim> boundary_velocity(int node) const;

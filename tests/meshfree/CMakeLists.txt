@@ -14,3 +14,7 @@ airgrain_add_test(meshfree_vibrated_bed_test validation SOURCES vibrated_bed_tes
 target_compile_definitions(meshfree_vibrated_bed_test PRIVATE
   AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>" AIRGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(meshfree_vibrated_bed_test airgrain-meshfree)
+airgrain_add_test(meshfree_scene_restart_test validation SOURCES scene_restart_test.cc LIBS airgrain_meshfree_app)
+target_compile_definitions(meshfree_scene_restart_test PRIVATE
+  AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>" AIRGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(meshfree_scene_restart_test airgrain-meshfree)
