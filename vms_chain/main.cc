@@ -17,6 +17,11 @@ int main(int argc, char** argv) {
       std::cout << command_line_usage("airgrain-chain");
       return exit_done;
     }
+    // The chain study runs in minutes and keeps no checkpoints: refuse --restart instead of
+    // silently starting afresh
+    if (!cl.restart_dir.empty())
+      throw InputError("command line", "--restart", cl.restart_dir,
+                       "no --restart: airgrain-chain writes no checkpoints (run the case again)");
     return chain::run_chain(cl);
   } catch (const InputError& e) {
     std::cerr << "airgrain-chain: " << e.what() << "\n" << command_line_usage("airgrain-chain");

@@ -40,6 +40,9 @@ TEST(ChainRun, PaperSceneWritesPicturesHistoryAndLifetime) {
   // a second run into the same directory is refused (bad input, exit code 2)
   EXPECT_EQ(run(scene + " --output " + out.string()), 2);
   EXPECT_EQ(run(scene + " --output " + out.string() + "_x --set \"Time/time step=1e-5\""), 2);
+  // no checkpoints, so --restart is refused (not silently ignored), the run directory kept
+  EXPECT_EQ(run(scene + " --restart " + out.string()), 2);
+  EXPECT_TRUE(fs::exists(out / "run.json"));
   fs::remove_all(out);
 }
 
