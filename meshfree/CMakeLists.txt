@@ -2,6 +2,7 @@
 # (DESIGN.md §3.5): node clouds, GMLS stencils, VMS Navier-Stokes, grain forces.
 add_library(airgrain_meshfree STATIC
   assembly.cc
+  assembly_checkpoint.cc
   assembly_bed.cc
   gmls.cc
   grain_forces.cc

@@ -58,6 +58,7 @@ template <int dim> typename MovingGrainFlow<dim>::State MovingGrainFlow<dim>::st
   State s;
   s.u = flow_->u;
   s.u_old = flow_->previous_velocity();
+  s.fine_scale = flow_->fine_scale;
   s.p = flow_->p;
   s.time = flow_->time;
   s.steps = flow_->steps;
@@ -69,13 +70,15 @@ template <int dim> void MovingGrainFlow<dim>::restore(const State& s) {
   const auto n = static_cast<Eigen::Index>(cloud_->size());
   bool sizes_match = s.p.size() == n;
   for (int c = 0; c < dim; ++c)
-    sizes_match = sizes_match && s.u[c].size() == n && (s.steps == 0 || s.u_old[c].size() == n);
+    sizes_match = sizes_match && s.u[c].size() == n && s.fine_scale[c].size() == n &&
+                  (s.steps == 0 || s.u_old[c].size() == n);
   if (!sizes_match)
     throw std::invalid_argument("MovingGrainFlow::restore: fields of " +
                                 std::to_string(s.p.size()) + " nodes for a cloud of " +
                                 std::to_string(n) + " nodes (not the checkpoint's cloud)");
   flow_->u = s.u;
   flow_->p = s.p;
+  flow_->fine_scale = s.fine_scale;
   if (s.steps > 0) flow_->set_previous_velocity(s.u_old);
   flow_->time = s.time;
   flow_->steps = s.steps;

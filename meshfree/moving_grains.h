@@ -69,11 +69,12 @@ public:
 
   // Restart (meshfree/scene_run.cc): the grains the current cloud was generated around — a flow
   // constructed around the same grains has the same nodes, the generation being deterministic —
-  // and the flow's state to put back on it: u, p, the BDF2 history u^{n-1}, the air time, the
-  // step count since the last BDF1 restart (0: the next step is BDF1) and the regeneration count.
-  // Throws std::invalid_argument when the field sizes do not match the cloud.
+  // and the flow's state to put back on it: u, p, the BDF2 history u^{n-1}, the fine scales u'
+  // (the first Picard iteration of a step advects with u_h + u' of the step before), the air
+  // time, the step count since the last BDF1 restart (0: the next step is BDF1) and the
+  // regeneration count. Throws std::invalid_argument when the field sizes do not match the cloud.
   struct State {
-    std::array<Eigen::VectorXd, dim> u, u_old;
+    std::array<Eigen::VectorXd, dim> u, u_old, fine_scale;
     Eigen::VectorXd p;
     double time = 0;
     int steps = 0, regenerations = 0;

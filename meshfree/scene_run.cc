@@ -30,6 +30,7 @@
 #include "core/xdmf.h"
 #include "granular/dem_state_io.h"
 #include "granular/time_step.h"
+#include "meshfree/assembly_checkpoint.h"
 #include "meshfree/scene_parameters.h"
 
 namespace airgrain::meshfree {
@@ -166,67 +167,6 @@ void write_air_snapshot(const MovingGrainFlow<2>& air, double time, const std::s
   f.write("/kind", kind);
 }
 
-// The air part of a checkpoint (assembly.h's AirCheckpoint) under /air/: 2D fields as N x 3
-// (x, 0, z) like the snapshots.
-void write_plane_field(Hdf5File& f, const std::string& name,
-                       const std::array<Eigen::VectorXd, 2>& u) {
-  std::vector<Vec3> v(std::size_t(u[0].size()));
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {u[0][i], 0, u[1][i]};
-  f.write(name, v);
-}
-
-std::array<Eigen::VectorXd, 2> read_plane_field(const Hdf5File& f, const std::string& name) {
-  const std::vector<Vec3> v = f.read_vec3(name);
-  std::array<Eigen::VectorXd, 2> u;
-  for (int k = 0; k < 2; ++k) u[k].resize(Eigen::Index(v.size()));
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    u[0][Eigen::Index(i)] = v[i].x;
-    u[1][Eigen::Index(i)] = v[i].z;
-  }
-  return u;
-}
-
-void write_air_checkpoint(const AirCheckpoint& c, Hdf5File& f) {
-  std::vector<Vec3> centre;
-  std::vector<double> radius;
-  for (const Grain<2>& g : c.generated_at) {
-    centre.push_back({g.centre[0], 0, g.centre[1]});
-    radius.push_back(g.radius);
-  }
-  f.write("/air/generated_centre", centre);
-  f.write("/air/generated_radius", radius);
-  write_plane_field(f, "/air/velocity", c.air.u);
-  if (c.air.steps > 0) write_plane_field(f, "/air/previous_velocity", c.air.u_old);
-  f.write("/air/pressure", std::vector<double>(c.air.p.data(), c.air.p.data() + c.air.p.size()));
-  f.write_attribute("air_time", c.air.time);
-  f.write_attribute("air_bdf_steps", std::int64_t(c.air.steps));
-  f.write_attribute("regenerations", std::int64_t(c.air.regenerations));
-  f.write_attribute("air_dt", c.dt_air);
-  f.write_attribute("air_steps", std::int64_t(c.air_steps));
-}
-
-AirCheckpoint read_air_checkpoint(const Hdf5File& f) {
-  AirCheckpoint c;
-  const std::vector<Vec3> centre = f.read_vec3("/air/generated_centre");
-  const std::vector<double> radius = f.read_doubles("/air/generated_radius");
-  for (std::size_t g = 0; g < centre.size() && g < radius.size(); ++g) {
-    Grain<2> q;
-    q.centre = Point<2>(centre[g].x, centre[g].z);
-    q.radius = radius[g];
-    c.generated_at.push_back(q);
-  }
-  c.air.u = read_plane_field(f, "/air/velocity");
-  const std::vector<double> p = f.read_doubles("/air/pressure");
-  c.air.p = Eigen::Map<const Eigen::VectorXd>(p.data(), Eigen::Index(p.size()));
-  c.air.time = f.read_attribute_double("air_time");
-  c.air.steps = int(f.read_attribute_int64("air_bdf_steps"));
-  if (c.air.steps > 0) c.air.u_old = read_plane_field(f, "/air/previous_velocity");
-  c.air.regenerations = int(f.read_attribute_int64("regenerations"));
-  c.dt_air = f.read_attribute_double("air_dt");
-  c.air_steps = f.read_attribute_int64("air_steps");
-  return c;
-}
-
 double dem_time_step(const SceneParameters& p, const Material& m) {
   const double r = 0.5 * (p.bed.diameter - p.bed.spread);
   const double mass = p.bed.density * 4.0 / 3.0 * M_PI * r * r * r;
@@ -267,7 +207,9 @@ int run_scene(const CommandLine& cl) {
                      "a mesh-free scene run directory with checkpoints/checkpoint_*.h5");
   RunDirectory dir(out, policy);
   dir.subdirectory("snapshots");
-  write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
+  // a fresh run writes its parameters now; a restart only once its checkpoint has been read and
+  // restored (a bad restart keeps the directory as it was)
+  if (!restart) write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
   const Stopwatch wall;
   TimerTable timers;
   const int t_air = timers.add("air (mesh-free VMS)", TimerTable::Kind::effect,
@@ -293,16 +235,31 @@ int run_scene(const CommandLine& cl) {
   dem.periodic.hi = {p.bed.width, 1, 1};
   PlaneBed bed;
   VibratedBed shaken;
-  double t0 = 0, height = 0; // DEM time at the start of the air, height of the air's box
+  // DEM time at the start of the air, height of the air's box, the gauze the bed rests on
+  double t0 = 0, height = 0, gauze = p.bed.floor;
+  // A checkpoint that does not fit this scene is bad input (exit 2), not a failure
+  auto checkpoint_error = [&](const std::exception& e) {
+    return InputError(checkpoint_file, "checkpoint", e.what(),
+                      "a checkpoint of this scene (same grains, cloud and air parameters)");
+  };
   if (restart) {
-    Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
-    t0 = f.read_attribute_double("scene_start_time");
-    height = f.read_attribute_double("box_height");
-    AssemblySettings as = p.assembly;
-    as.cloud.cloud.box = Point<2>(p.bed.width, height);
-    as.floor = p.bed.floor;
-    add_gauzes(dem, as); // the checkpoint's wall contacts refer to them
-    read_checkpoint_state(f, dem);
+    try {
+      Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
+      t0 = f.read_attribute_double("scene_start_time");
+      height = f.read_attribute_double("box_height");
+      gauze = f.read_attribute_double("gauze_floor");
+      AssemblySettings as = p.assembly;
+      as.cloud.cloud.box = Point<2>(p.bed.width, height);
+      as.floor = gauze;
+      add_gauzes(dem, as); // the checkpoint's wall contacts refer to them
+      read_checkpoint_state(f, dem);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw checkpoint_error(e);
+    }
+    const double omega = 2 * M_PI * p.vibration.frequency;
+    shaken.amplitude = p.vibration.gamma * norm(ds.gravity) / (omega * omega);
   } else {
     dem.walls.push_back(Wall::plane("settling floor", {0, 0, p.bed.floor}, {0, 0, 1}));
     const int t_settle = timers.add("settling", TimerTable::Kind::phase, "DEM, air off");
@@ -319,6 +276,8 @@ int run_scene(const CommandLine& cl) {
                          dir.file("vibration.png"));
     for (std::size_t i = 0; i < dem.particles.n_local(); ++i)
       bed.top = std::max(bed.top, dem.particles.x[i].z + dem.particles.radius[i]);
+    // the shaking stops at the take and the floor stays where it is: the air run's gauze
+    gauze = p.bed.floor + shaken.scan.back().floor_height;
   }
   if (!restart) {
     dem.walls.clear();
@@ -327,13 +286,18 @@ int run_scene(const CommandLine& cl) {
   }
   AssemblySettings as = p.assembly;
   as.cloud.cloud.box = Point<2>(p.bed.width, height);
-  as.floor = p.bed.floor;
+  as.floor = gauze;
   as.keep_dem_forces = restart;
   AirGrainAssembly assembly(dem, as);
   if (restart) {
     TimerTable::Scope s(timers, t_out);
-    Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
-    assembly.restore(read_air_checkpoint(f));
+    try {
+      Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
+      assembly.restore(read_air_checkpoint(f));
+    } catch (const std::exception& e) {
+      throw checkpoint_error(e);
+    }
+    write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
   }
   install_interrupt_handlers();
   double weight = 0;
@@ -392,7 +356,10 @@ int run_scene(const CommandLine& cl) {
   }
   // checkpoints/checkpoint_<air step>.h5: the DEM's state, the air's and the scene's; the newest
   // two are kept
+  std::int64_t checkpointed_at = restart ? assembly.air_steps() : -1;
   auto write_checkpoint = [&]() {
+    if (assembly.air_steps() == checkpointed_at) return; // this state is on disk already
+    checkpointed_at = assembly.air_steps();
     TimerTable::Scope s(timers, t_out);
     const std::string cdir = dir.subdirectory("checkpoints");
     char name[64];
@@ -403,6 +370,7 @@ int run_scene(const CommandLine& cl) {
       write_checkpoint_state(f, dem);
       f.write_attribute("scene_start_time", t0);
       f.write_attribute("box_height", height);
+      f.write_attribute("gauze_floor", gauze);
       write_air_checkpoint(assembly.checkpoint(), f);
       f.flush();
     }
@@ -411,7 +379,13 @@ int run_scene(const CommandLine& cl) {
     // the same neighbour list in a continued and a restarted run (bit-identical restart)
     dem.rebuild_neighbors();
   };
-  if (!cl.quiet)
+  if (!cl.quiet && restart)
+    std::printf("airgrain-meshfree scene: %zu grains, restarted from %s at %.4g s (air step "
+                "%lld), %zu air nodes, dt %.3g s (DEM), %.3g s (air)\n",
+                dem.particles.n_local(), checkpoint_file.c_str(), dem.time - t0,
+                (long long)assembly.air_steps(), assembly.air().cloud().size(), ds.dt,
+                assembly.air_dt());
+  else if (!cl.quiet)
     std::printf("airgrain-meshfree scene: %zu grains (width %.4g m, bed top %.4g m, settled in "
                 "%.3g s), %zu air nodes, dt %.3g s (DEM), %.3g s (air); largest chain %zu\n",
                 dem.particles.n_local(), p.bed.width, bed.top, bed.settle_time,
@@ -469,7 +443,11 @@ int run_scene(const CommandLine& cl) {
   timers.add_time(t_regen, assembly.air().regeneration_seconds());
   timers.add_time(t_loads, assembly.loads_seconds());
   timers.add_time(t_dem, assembly.dem_seconds());
-  const ChainStatistics end = analyse(snapshot(), "end");
+  // the end's chains: of the snapshot of this state if the interval just wrote one (so that a
+  // restarted run writes the same snapshots as an uninterrupted one), else of a new one
+  const bool have_end = !particle_snaps.empty() && particle_snaps.back().time >= dem.time - t0;
+  const ChainStatistics end =
+      analyse(have_end ? dir.file(particle_snaps.back().h5_file) : snapshot(), "end");
   {
     TimerTable::Scope s(timers, t_out);
     analysis::Plot pdf("CHAIN SIZE DISTRIBUTION (START, END)", "CHAIN SIZE I (GRAINS)",

@@ -1,8 +1,9 @@
 // Checkpoint and restart of the mesh-free chain scene (meshfree/scene_run.cc): a run stopped
 // after 2 air steps and continued with --restart to 4 writes the same series and the same grain
 // positions, bit for bit, as one run of 4 air steps (the DEM's state with its forces and contact
-// histories, the cloud regenerated around the same grains, u, p and the BDF2 history are all
-// restored); --restart of a directory without checkpoints exits with 2 and removes nothing.
+// histories, the cloud regenerated around the same grains, u, p, u' and the BDF2 history are all
+// restored), with Navier-Stokes air; a checkpoint of another cloud, a directory without
+// checkpoints and the study mode exit with 2 and change nothing.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,10 +13,12 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "analysis/snapshot.h"
+#include "core/hdf5_file.h"
 
 namespace fs = std::filesystem;
 
@@ -44,19 +47,32 @@ fs::path last_snapshot(const fs::path& dir) {
   return best;
 }
 
-} // namespace
+// the snapshot files of a run directory, by name
+std::vector<std::string> snapshot_names(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
-TEST(MeshfreeSceneRestart, ARestartedRunIsBitIdenticalToAnUninterruptedOne) {
-  const std::string small_case =
-      std::string(AIRGRAIN_SOURCE_DIR) + "/cases/meshfree_chain_scene_small.prm";
-  const fs::path tmp = fs::temp_directory_path() / ("airgrain_mf_rs_" + std::to_string(::getpid()));
-  fs::remove_all(tmp);
-  const std::string common = " --set Assembly/grains=24 --set 'Assembly/grains per row=8'"
-                             " --set 'Run/snapshot interval=2' --set 'Run/checkpoint interval=2'";
-  ASSERT_EQ(run(small_case + common + " --set 'Run/max air steps=4' --output " +
+std::vector<double> air_pressure(const fs::path& file) {
+  airgrain::Hdf5File f(file.string(), airgrain::Hdf5File::Mode::read);
+  return f.read_doubles("/pressure");
+}
+
+const std::string small_case =
+    std::string(AIRGRAIN_SOURCE_DIR) + "/cases/meshfree_chain_scene_small.prm";
+const std::string common = " --set Assembly/grains=24 --set 'Assembly/grains per row=8'"
+                           " --set 'Run/snapshot interval=2' --set 'Run/checkpoint interval=2'";
+
+// 4 air steps in one run against 2 + --restart to 4, with the given air model
+void expect_bit_identical_restart(const fs::path& tmp, const std::string& model) {
+  const std::string air = " --set 'Air/model=" + model + "'";
+  ASSERT_EQ(run(small_case + common + air + " --set 'Run/max air steps=4' --output " +
                 (tmp / "whole").string()),
             0);
-  ASSERT_EQ(run(small_case + common + " --set 'Run/max air steps=2' --output " +
+  ASSERT_EQ(run(small_case + common + air + " --set 'Run/max air steps=2' --output " +
                 (tmp / "split").string()),
             0);
   ASSERT_TRUE(fs::exists(tmp / "split/checkpoints/checkpoint_000000002.h5"));
@@ -64,26 +80,58 @@ TEST(MeshfreeSceneRestart, ARestartedRunIsBitIdenticalToAnUninterruptedOne) {
   ASSERT_EQ(run("--restart " + (tmp / "split").string() + " --set 'Run/max air steps=4'"), 0);
   const std::string whole = read(tmp / "whole/series.csv"), split = read(tmp / "split/series.csv");
   EXPECT_EQ(std::count(whole.begin(), whole.end(), '\n'), 5); // header and 4 air steps
-  EXPECT_EQ(whole, split) << "the series of the restarted run differs";
+  EXPECT_EQ(whole, split) << model << ": the series of the restarted run differs";
+  // the same snapshot files, and the last ones equal bit for bit
+  const auto names = snapshot_names(tmp / "whole");
+  EXPECT_EQ(names, snapshot_names(tmp / "split")) << model;
   const auto a = airgrain::analysis::read_snapshot(last_snapshot(tmp / "whole").string());
   const auto b = airgrain::analysis::read_snapshot(last_snapshot(tmp / "split").string());
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(a.time, b.time);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a.position[i].x, b.position[i].x) << i; // bit-identical, not merely close
-    EXPECT_EQ(a.position[i].z, b.position[i].z) << i;
-    EXPECT_EQ(a.velocity[i].z, b.velocity[i].z) << i;
-  }
+  int differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    differ += a.position[i].x != b.position[i].x || a.position[i].z != b.position[i].z ||
+              a.velocity[i].x != b.velocity[i].x || a.velocity[i].z != b.velocity[i].z;
+  EXPECT_EQ(differ, 0) << model << ": grains whose state is not bit-identical";
+  std::string air_file;
+  for (const auto& n : names)
+    if (n.rfind("air_", 0) == 0) air_file = n;
+  const auto pa = air_pressure(tmp / "whole/snapshots" / air_file);
+  const auto pb = air_pressure(tmp / "split/snapshots" / air_file);
+  ASSERT_EQ(pa.size(), pb.size());
+  int p_differ = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) p_differ += pa[i] != pb[i];
+  EXPECT_EQ(p_differ, 0) << model << ": air pressures not bit-identical in " << air_file;
   EXPECT_NE(read(tmp / "split/run.json").find("\"restarted_from\""), std::string::npos);
+}
 
-  // bad input: a directory without checkpoints (exit 2, nothing removed), the study mode
-  fs::remove_all(tmp / "split/checkpoints");
-  const auto files_before = std::distance(fs::directory_iterator(tmp / "split/snapshots"), {});
-  EXPECT_EQ(run("--restart " + (tmp / "split").string()), 2);
-  EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "split/snapshots"), {}), files_before);
-  EXPECT_TRUE(fs::exists(tmp / "split/run.json"));
-  EXPECT_EQ(run(std::string(AIRGRAIN_SOURCE_DIR) + "/cases/meshfree_periodic_array.prm --restart " +
-                (tmp / "whole").string()),
-            2);
-  fs::remove_all(tmp);
+} // namespace
+
+TEST(MeshfreeSceneRestart, ARestartedRunIsBitIdenticalToAnUninterruptedOne) {
+  // Navier-Stokes (the default): its state includes the fine scales u' (Stokes has a subset)
+  for (const std::string model : {"navier stokes"}) {
+    const fs::path tmp =
+        fs::temp_directory_path() / ("airgrain_mf_rs_" + std::to_string(::getpid()));
+    fs::remove_all(tmp);
+    expect_bit_identical_restart(tmp, model);
+    {
+      // bad input: a checkpoint of another cloud (exit 2, parameters.prm and the snapshots kept)
+      const std::string before = read(tmp / "split/parameters.prm");
+      const auto files_before = snapshot_names(tmp / "split");
+      EXPECT_EQ(run("--restart " + (tmp / "split").string() +
+                    " --set 'Air/nodes per diameter=8' --set 'Run/max air steps=6'"),
+                2);
+      EXPECT_EQ(read(tmp / "split/parameters.prm"), before);
+      EXPECT_EQ(snapshot_names(tmp / "split"), files_before);
+      // a directory without checkpoints, and the study mode
+      fs::remove_all(tmp / "split/checkpoints");
+      EXPECT_EQ(run("--restart " + (tmp / "split").string()), 2);
+      EXPECT_EQ(snapshot_names(tmp / "split"), files_before);
+      EXPECT_TRUE(fs::exists(tmp / "split/run.json"));
+      EXPECT_EQ(run(std::string(AIRGRAIN_SOURCE_DIR) + "/cases/meshfree_periodic_array.prm" +
+                    " --restart " + (tmp / "whole").string()),
+                2);
+    }
+    fs::remove_all(tmp);
+  }
 }

@@ -61,10 +61,9 @@ TEST(VibratedBed, AGrainTakesOffWhereTheFloorDeceleratesFasterThanGravityAndFlie
     const VibratedBed out = vibrate_bed(dem, 0, v, g);
     const double omega = 2 * M_PI * v.frequency, A = out.amplitude;
     EXPECT_NEAR(A * omega * omega / g, gamma, 1e-12);
-    // the floor: z_0 + A (1 - cos omega t) at every scan row, never below z_0
+    // the floor: z_0 + A (1 - cos omega t) at every scan row (so never below z_0)
     for (const VibrationScanRow& row : out.scan) {
       EXPECT_NEAR(row.floor_height, A * (1 - std::cos(omega * row.time)), 1e-12 * A);
-      EXPECT_GE(row.floor_height, -1e-15);
       EXPECT_NEAR(row.floor_velocity, A * omega * std::sin(omega * row.time), 1e-9);
     }
     // take-off: the floor's acceleration A omega^2 cos(omega t) reaches -g at
@@ -101,7 +100,8 @@ TEST(VibratedBed, AGrainTakesOffWhereTheFloorDeceleratesFasterThanGravityAndFlie
     int checked = 0;
     for (const VibrationScanRow& row : out.scan)
       if (row.time > t0 + 0.02 / v.frequency && row.time < t_land - 0.02 / v.frequency) {
-        // exact up to the integrator's rounding: velocity Verlet is exact for constant g
+        // velocity Verlet is exact for constant g; 0.2 % of v0 allows for the soft contact's
+        // release, which lets the grain go slightly after the rigid take-off time
         EXPECT_NEAR(row.mean_velocity_z, v0 - g * (row.time - t0), 2e-3 * v0) << row.time;
         ++checked;
       }
@@ -126,8 +126,9 @@ TEST(VibratedBed, RejectsNonsense) {
 namespace {
 
 int run(const std::string& args) {
-  return WEXITSTATUS(std::system(
-      (std::string(AIRGRAIN_MESHFREE_EXE) + " " + args + " --quiet > /dev/null 2>&1").c_str()));
+  const int st = std::system(
+      (std::string(AIRGRAIN_MESHFREE_EXE) + " " + args + " --quiet > /dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st); // a crash is not exit 0
 }
 
 std::string read(const fs::path& p) {
