@@ -27,6 +27,11 @@ std::size_t find_grain(const Particles& p, std::int64_t id, std::size_t guess) {
 } // namespace
 
 void PairRollingSprings::apply(DemSystem& sys) {
+  // x_i - x_j below is not a minimum image: across a periodic seam the pair would silently lose
+  // its spring, so periodic systems are refused
+  if (sys.periodic.any())
+    throw std::invalid_argument("PairRollingSprings: periodic systems are not supported (the pair "
+                                "distance is not taken as a minimum image)");
   Particles& p = sys.particles;
   const double dt = sys.history_step();
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
