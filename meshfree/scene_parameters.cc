@@ -53,6 +53,16 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "dt_air halves when max|u| dt_air / h exceeds this");
   prm.declare_entry("regeneration distance", "0.25", Double(0.01, 1),
                     "the node cloud is rebuilt when a grain has moved this many h");
+  prm.declare_entry("surface pressure order", "1", Integer(0, 4),
+                    "order of the GMLS extrapolation of the pore pressures onto the grain surface "
+                    "nodes (0: the stencil order); 2 makes the dense bed unstable (a mode at the "
+                    "pore nodes next to the surfaces grows x1.6 per air step), 1 does not "
+                    "(docs/meshfree.md §7b)");
+  prm.declare_entry("pressure level", "zero mean", Selection("zero mean|pinned node"),
+                    "how the free constant of the periodic pressure is fixed: zero mean (all "
+                    "continuity equations kept, one multiplier) or pinned node (p = 0 at one "
+                    "node, whose continuity equation is dropped; a slowly growing mode lives "
+                    "next to it in the dense bed)");
   prm.declare_entry("model", "navier stokes", Selection("navier stokes|stokes"),
                     "flow equations of the air");
   prm.declare_entry("density", "1.2", Double(1e-3, 1e4), "air density [kg/m^3] (Table II)");
@@ -110,6 +120,10 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.cloud.regeneration_distance = prm.get_double("regeneration distance");
   s.assembly.flow.model =
       prm.get("model") == "stokes" ? FlowModel::stokes : FlowModel::navier_stokes;
+  s.assembly.flow.wall_pressure_order = int(prm.get_integer("surface pressure order"));
+  s.assembly.flow.pressure_level = prm.get("pressure level") == "zero mean"
+                                       ? PressureLevel::zero_mean
+                                       : PressureLevel::pinned_node;
   s.assembly.flow.density = prm.get_double("density");
   s.assembly.flow.viscosity = prm.get_double("viscosity");
   s.assembly.flow.tolerance = 1e-6; // Picard: max |du| / max |u| per air step

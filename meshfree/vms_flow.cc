@@ -30,7 +30,9 @@ VmsFlow<dim>::VmsFlow(const NodeCloud<dim>& cloud, const DifferentialOperators<d
   bool pressure_node = false;
   for (auto k : cloud.kind)
     pressure_node |= k == NodeKind::pressure_inlet || k == NodeKind::pressure_outlet;
-  if (!pressure_node)
+  if (!pressure_node && settings_.pressure_level == PressureLevel::zero_mean)
+    mean_zero_ = true; // p is defined up to a constant
+  else if (!pressure_node)
     for (int i = 0; i < n && pinned_ < 0; ++i)
       if (cloud.kind[i] == NodeKind::pore) pinned_ = i; // p is defined up to a constant
   if (settings_.wall_pressure == WallPressure::extrapolation) {
@@ -57,7 +59,9 @@ VmsFlow<dim>::VmsFlow(const NodeCloud<dim>& cloud, const DifferentialOperators<d
       tree.nearest(cloud.x[i], want, idx, d2);
       std::vector<Point<dim>> off;
       for (int j : idx) off.push_back(pts[j] - cloud.x[i]);
-      const Eigen::VectorXd w = interpolation_weights<dim>(off, ops.order);
+      const int order =
+          settings_.wall_pressure_order > 0 ? settings_.wall_pressure_order : ops.order;
+      const Eigen::VectorXd w = interpolation_weights<dim>(off, order);
       for (std::size_t j = 0; j < idx.size(); ++j)
         wall_extrapolation_[i].emplace_back(owner[idx[j]], w[j]);
     }
@@ -125,7 +129,9 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
   auto var = [nf](int node, int c) { return node * nf + c; };
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<std::size_t>(n) * nf * (dim + 2) * cloud_.neighbours[0].size());
-  b = Eigen::VectorXd::Zero(n * nf);
+  // zero_mean: the multiplier m is the last unknown, its row sum_pore p = 0
+  const int size = n * nf + (mean_zero_ ? 1 : 0);
+  b = Eigen::VectorXd::Zero(size);
   using It = SparseRows::InnerIterator;
   for (int i = 0; i < n; ++i) {
     const NodeKind kind = cloud_.kind[i];
@@ -149,6 +155,10 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
       if (i == pinned_) { // pinned pressure
         t.emplace_back(prow, prow, 1.0);
         continue;
+      }
+      if (mean_zero_) {
+        t.emplace_back(prow, n * nf, 1.0);
+        t.emplace_back(n * nf, prow, 1.0);
       }
       // div(u_h + u') = 0
       for (int c = 0; c < dim; ++c)
@@ -188,7 +198,7 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
       b[prow] = kind == NodeKind::pressure_inlet ? s.p_inlet : s.p_outlet;
     }
   }
-  a_mat.resize(n * nf, n * nf);
+  a_mat.resize(size, size);
   a_mat.setFromTriplets(t.begin(), t.end());
 }
 
@@ -210,15 +220,24 @@ template <int dim> int VmsFlow<dim>::advance() {
   }
   const auto u_n = u;
   const bool linear = s.model == FlowModel::stokes;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+  const bool keep_lu = linear && s.solver == LinearSolver::direct;
+  const bool lu_valid = keep_lu && stokes_lu_ && stokes_lu_beta0_ == beta0 && stokes_lu_dt_ == s.dt;
+  if (keep_lu && !lu_valid) {
+    stokes_lu_ = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
+    stokes_lu_beta0_ = beta0;
+    stokes_lu_dt_ = s.dt;
+  }
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> local_lu;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& lu = keep_lu ? *stokes_lu_ : local_lu;
   Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> krylov;
   std::unique_ptr<TrilinosKrylov> trilinos;
   if (s.solver == LinearSolver::trilinos_ilu || s.solver == LinearSolver::trilinos_amg)
     trilinos = std::make_unique<TrilinosKrylov>(s.solver == LinearSolver::trilinos_ilu
                                                     ? TrilinosPreconditioner::ilu
                                                     : TrilinosPreconditioner::amg);
-  Eigen::SparseMatrix<double> a_mat;
-  Eigen::VectorXd b, x(n * nf);
+  Eigen::SparseMatrix<double> local_matrix;
+  Eigen::SparseMatrix<double>& a_mat = keep_lu ? stokes_matrix_ : local_matrix;
+  Eigen::VectorXd b, x = Eigen::VectorXd::Zero(n * nf + (mean_zero_ ? 1 : 0));
   int used = -1;
   for (int it = 0; it < s.max_iterations; ++it) {
     update_fine_scale(history, beta0);
@@ -234,8 +253,8 @@ template <int dim> int VmsFlow<dim>::advance() {
       assemble(history, beta0, current, b);
       const Eigen::VectorXd defect = b - current * x;
       x += lu.solve(defect);
-    } else if (!linear || it == 0) {
-      // tau of a Stokes run does not change: the matrix is factorized once
+    } else if (!linear || (it == 0 && !lu_valid)) {
+      // tau of a Stokes run does not change: the matrix is factorized once (and kept)
       assemble(history, beta0, a_mat, b);
       if (s.solver == LinearSolver::direct) {
         if (it == 0) lu.analyzePattern(a_mat);

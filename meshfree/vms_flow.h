@@ -19,9 +19,11 @@
 // axes through the stencils. Sparse solves: UMFPACK (SuiteSparse, a deal.II dependency) through
 // Eigen, Eigen's BiCGSTAB + ILUT, or Trilinos GMRES (Ifpack ILU or ML AMG).
 #include <array>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
 
 #include "meshfree/gmls.h"
 #include "meshfree/node_cloud.h"
@@ -37,6 +39,14 @@ enum class FlowModel { stokes, navier_stokes };
 //  extrapolation:   p = the order-m GMLS fit of the pore-node pressures around it (no pressure
 //                   boundary condition, as in equal-order finite elements).
 enum class WallPressure { normal_momentum, extrapolation };
+// The pressure level of a box without pressure planes (p is defined up to a constant):
+//  pinned_node: p = 0 at the first pore node, whose continuity equation is dropped (a point mass
+//               source there; in the dense bed a slowly growing mode lives next to it,
+//               docs/meshfree.md §7b);
+//  zero_mean:   every continuity equation is kept with a Lagrange multiplier m added to all of
+//               them (div(u_h + u') + m = 0: a uniform source of the size of the discrete
+//               incompatibility) and sum_pore p = 0.
+enum class PressureLevel { pinned_node, zero_mean };
 
 struct FlowSettings {
   double density = 1.2;                      // kg/m^3 (air, Table II)
@@ -58,6 +68,12 @@ struct FlowSettings {
   int refactorization_interval = 1;
   LinearSolver solver = LinearSolver::direct;
   WallPressure wall_pressure = WallPressure::normal_momentum;
+  // polynomial order of the surface-pressure extrapolation (WallPressure::extrapolation); 0: the
+  // stencil order m. In the dense bed of the chain scene order 2 gives the discrete unsteady
+  // operator an eigenvalue lambda ~ 1/tau (a mode at the pore nodes next to the surfaces, growing
+  // x1.6 per BDF2 step); order 1 (linear) removes it (docs/meshfree.md §7b)
+  int wall_pressure_order = 0;
+  PressureLevel pressure_level = PressureLevel::pinned_node;
 };
 
 template <int dim> class VmsFlow {
@@ -83,7 +99,10 @@ public:
   const DifferentialOperators<dim>& operators() const { return ops_; }
   const FlowSettings& settings() const { return settings_; }
   // e.g. a new density for a Reynolds-number sweep; takes effect at the next advance()
-  void set_settings(const FlowSettings& s) { settings_ = s; }
+  void set_settings(const FlowSettings& s) {
+    settings_ = s;
+    stokes_lu_.reset();
+  }
   // The BDF2 history u^{n-1} (checkpoint and restart: with u, p, time, steps and it restored,
   // the next advance() is the one an uninterrupted run takes).
   const std::array<Eigen::VectorXd, dim>& previous_velocity() const { return u_old_; }
@@ -101,7 +120,13 @@ private:
   std::array<Eigen::VectorXd, dim> u_old_;    // u^{n-1} for BDF2
   std::array<Eigen::VectorXd, dim> residual_; // r_h (momentum residual without grad p)
   SparseRows div_grad_;                       // sum_c G_c G_c: the wide Laplacian
-  int pinned_ = -1;
+  int pinned_ = -1;                           // PressureLevel::pinned_node: the node; -1: none
+  bool mean_zero_ = false; // PressureLevel::zero_mean with no pressure planes: one multiplier
+  // Stokes with the direct solver: the matrix depends only on dt and beta0 (tau is fixed by them),
+  // so its LU is kept while they stay; UMFPACK's solve reads the matrix again, so it is kept too
+  std::unique_ptr<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>> stokes_lu_;
+  Eigen::SparseMatrix<double> stokes_matrix_;
+  double stokes_lu_beta0_ = 0, stokes_lu_dt_ = 0;
   // extrapolation rows of the wall pressure: pore neighbours and their weights
   std::vector<std::vector<std::pair<int, double>>> wall_extrapolation_;
 };

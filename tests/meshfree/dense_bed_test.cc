@@ -1,0 +1,140 @@
+// The dense bed of the chain scene at rest (issue #7, hard case "grains closer than the node
+// spacing ... stay stable"; docs/meshfree.md §7b): the 60-grain bed of
+// cases/meshfree_chain_scene_small.prm, settled by the DEM, held fixed, air started from rest and
+// driven by the scene's 65 Pa, unsteady Stokes (BDF2) at the scene's dt_air = 5e-6 s.
+//
+// With an order-2 extrapolation of the surface pressure the discrete operator has a real
+// eigenvalue lambda ~ 0.96 / tau (tau ~ dt / 3 under BDF2: the pressure stabilization), a mode on
+// the pore nodes at R + h/2 next to the surfaces; BDF2 amplifies it x1.65 per step and max |u|
+// passes the steady value within ~20 steps. With the pressure pinned at one node a slower mode
+// lives next to that node (the pressure grows to ~15 x dp within 60 steps). The scene's settings
+// (linear surface-pressure extrapolation, zero-mean pressure level) remove both: the transient
+// must approach the steady Stokes state from below with decaying increments.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "granular/dem_system.h"
+#include "granular/time_step.h"
+#include "meshfree/assembly_bed.h"
+#include "meshfree/moving_grains.h"
+#include "tests/measured.h"
+
+using namespace airgrain;
+using namespace airgrain::meshfree;
+
+namespace {
+
+struct BedRun {
+  double steady_umax = 0;            // m/s, steady Stokes on the same cloud
+  std::vector<double> umax, norm, p; // per step: max |u|, |u|_2 over pore nodes, max |p'|
+};
+
+BedRun run_bed(int surface_pressure_order, PressureLevel level, int steps) {
+  PlaneBedSettings b; // the small scene: 60 grains, 12 per row, 330 +- 33 um
+  b.grains = 60;
+  b.width = 12 * (b.diameter + b.spread) * (1 + b.gap);
+  b.floor = 0.5 * b.diameter;
+  DemSettings ds;
+  ds.grain_material.youngs_modulus = 5e7;
+  ds.grain_material.density = b.density;
+  ds.wall_material = ds.grain_material;
+  const double r = 0.5 * (b.diameter - b.spread);
+  const double mass = b.density * 4.0 / 3.0 * M_PI * r * r * r;
+  const double e = effective_youngs_modulus(ds.grain_material, ds.grain_material);
+  ds.dt = std::min(0.2 * rayleigh_time(r, ds.grain_material),
+                   hertz_contact_time(0.5 * mass, 0.5 * r, e, 0.5) / 15);
+  DemSystem dem(ds);
+  dem.periodic.periodic[0] = true;
+  dem.periodic.lo = {0, -1, -1};
+  dem.periodic.hi = {b.width, 1, 1};
+  dem.walls.push_back(Wall::plane("floor", {0, 0, b.floor}, {0, 0, 1}));
+  const PlaneBed bed = fill_plane_bed(dem, b, 0.2);
+  const double height = bed.top + 4 * b.diameter; // headroom 4 d, as the case file
+  std::vector<Grain<2>> g(dem.particles.n_local());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g[i].centre = Point<2>(dem.particles.x[i].x, dem.particles.x[i].z);
+    g[i].radius = 0.8 * dem.particles.radius[i]; // the scene's air radius factor
+  }
+  MovingCloudSettings<2> ms;
+  ms.cloud.box = Point<2>(b.width, height);
+  ms.cloud.spacing = b.diameter / 6;
+  ms.stencil_factor = 2;
+  FlowSettings fs;
+  fs.model = FlowModel::stokes;
+  fs.body_force = {0, 65.0 / height, 0}; // dp = 65 Pa as a mean gradient (assembly.h)
+  fs.wall_pressure_order = surface_pressure_order;
+  fs.pressure_level = level;
+  BedRun out;
+  auto umax_of = [](const VmsFlow<2>& f) {
+    double m = 0;
+    for (Eigen::Index i = 0; i < f.u[0].size(); ++i)
+      m = std::max(m, std::hypot(f.u[0][i], f.u[1][i]));
+    return m;
+  };
+  {
+    MovingGrainFlow<2> steady(ms, fs, g); // dt = 0: the steady equations
+    steady.advance();
+    out.steady_umax = umax_of(steady.flow());
+  }
+  fs.dt = 5e-6;
+  MovingGrainFlow<2> air(ms, fs, g);
+  for (int k = 0; k < steps; ++k) {
+    air.advance();
+    const auto& f = air.flow();
+    double n2 = 0;
+    for (std::size_t i = 0; i < air.cloud().size(); ++i)
+      if (air.cloud().kind[i] == NodeKind::pore)
+        n2 += f.u[0][i] * f.u[0][i] + f.u[1][i] * f.u[1][i];
+    out.umax.push_back(umax_of(f));
+    out.norm.push_back(std::sqrt(n2));
+    out.p.push_back(f.p.cwiseAbs().maxCoeff());
+  }
+  return out;
+}
+
+} // namespace
+
+TEST(DenseBed, BedAtRestApproachesTheSteadyStokesFlowWithoutGrowingModes) {
+  const int steps = 40; // 2e-4 s: twice the small scene's end time
+  const BedRun r = run_bed(1, PressureLevel::zero_mean, steps);
+  const auto increment = [&](int k) { return r.norm[k] - r.norm[k - 1]; };
+  std::printf("steady max|u| %.3f m/s; after %d steps max|u| %.3f, max|p'| %.1f Pa; |u|_2 "
+              "increments step 10 %.3f, last %.3f\n",
+              r.steady_umax, steps, r.umax.back(), r.p.back(), increment(9), increment(steps - 1));
+  airgrain::testing::report_measured("meshfree dense bed at rest: max|u| after 40 steps / steady",
+                                     r.umax.back() / r.steady_umax, 0.5, 0.5,
+                                     "started from rest below the steady Stokes state");
+  airgrain::testing::report_measured(
+      "meshfree dense bed at rest: last |u|_2 increment / increment at step 10",
+      increment(steps - 1) / increment(9), 0.5, 0.5, "a decaying transient, no growing mode");
+  // Started from rest under a constant drive, every mode of a stable operator rises towards the
+  // steady state without passing it by much: max |u| stays below the steady max |u| (measured
+  // 0.39 of it; the growing mode of order 2 passes it by orders of magnitude)
+  EXPECT_LT(r.umax.back(), r.steady_umax);
+  // the transient decays: the growth of |u|_2 per step shrinks (measured 0.6 of the step-10
+  // increment; a growing mode makes it grow x1.65 per step)
+  EXPECT_LT(increment(steps - 1), increment(9));
+  EXPECT_GT(increment(steps - 1), 0);
+  // the periodic pressure stays of the order of the driving 65 Pa (measured ~70 Pa; with the
+  // pinned node ~460 Pa after 40 steps and rising)
+  EXPECT_LT(r.p.back(), 2 * 65.0);
+}
+
+// The same bed with the former settings (order-2 surface pressure, pinned pressure): the growing
+// mode is there, so the test above can fail. Kept short: 25 steps show the x1.65 growth.
+TEST(DenseBed, OrderTwoSurfacePressureHasTheGrowingMode) {
+  const int steps = 25;
+  const BedRun r = run_bed(2, PressureLevel::pinned_node, steps);
+  const double growth = r.norm[steps - 1] / r.norm[steps - 2];
+  std::printf("order 2, pinned: max|u| %.3g m/s after %d steps (steady %.3g), |u|_2 growth per "
+              "step %.3f\n",
+              r.umax.back(), steps, r.steady_umax, growth);
+  airgrain::testing::report_measured(
+      "meshfree dense bed, order-2 surface pressure: growth per step", growth, 1.65, 0.2,
+      "BDF2 root of lambda dt = 2.9");
+  EXPECT_GT(growth, 1.3);
+  EXPECT_GT(r.umax.back(), r.steady_umax);
+}
