@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/tool_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,10 +34,7 @@ int run(const std::string& args, std::string& output) {
 }
 
 std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return airgrain::testing::read_text(p);
 }
 
 const std::string tiny = " --set Assembly/grains=24 --set 'Assembly/grains per row=8'"

@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/tool_run.h"
+
 #include "analysis/snapshot.h"
 #include "core/hdf5_file.h"
 
@@ -25,16 +27,12 @@ namespace fs = std::filesystem;
 namespace {
 
 int run(const std::string& args) {
-  const int st = std::system(
-      (std::string(AIRGRAIN_MESHFREE_EXE) + " " + args + " --quiet > /dev/null 2>&1").c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return airgrain::testing::run_command(std::string(AIRGRAIN_MESHFREE_EXE) + " " + args +
+                                        " --quiet > /dev/null 2>&1");
 }
 
 std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return airgrain::testing::read_text(p);
 }
 
 // the newest particle snapshot of a run directory

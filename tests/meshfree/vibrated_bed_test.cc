@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/tool_run.h"
+
 #include "granular/dem_system.h"
 #include "granular/fill.h"
 #include "granular/material.h"
@@ -126,16 +128,12 @@ TEST(VibratedBed, RejectsNonsense) {
 namespace {
 
 int run(const std::string& args) {
-  const int st = std::system(
-      (std::string(AIRGRAIN_MESHFREE_EXE) + " " + args + " --quiet > /dev/null 2>&1").c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st); // a crash is not exit 0
+  return airgrain::testing::run_command(std::string(AIRGRAIN_MESHFREE_EXE) + " " + args +
+                                        " --quiet > /dev/null 2>&1");
 }
 
 std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return airgrain::testing::read_text(p);
 }
 
 double json_number(const std::string& json, const std::string& object, const std::string& key) {
