@@ -17,6 +17,11 @@ inline int run_command(const std::string& command) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
+// Runs the executable `exe` with `args`, --quiet and its output discarded; as run_command.
+inline int run_quietly(const std::string& exe, const std::string& args) {
+  return run_command(exe + " " + args + " --quiet > /dev/null 2>&1");
+}
+
 // The whole text of a file ("" if it cannot be read).
 inline std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p);

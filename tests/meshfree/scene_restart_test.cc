@@ -26,13 +26,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& args) {
-  return airgrain::testing::run_command(std::string(AIRGRAIN_MESHFREE_EXE) + " " + args +
-                                        " --quiet > /dev/null 2>&1");
+using airgrain::testing::read_text;
+int run(const std::string& a) {
+  return airgrain::testing::run_quietly(AIRGRAIN_MESHFREE_EXE, a);
 }
-
 std::string read(const fs::path& p) {
-  return airgrain::testing::read_text(p);
+  return read_text(p);
 }
 
 // the newest particle snapshot of a run directory

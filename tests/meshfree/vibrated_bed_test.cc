@@ -127,13 +127,12 @@ TEST(VibratedBed, RejectsNonsense) {
 
 namespace {
 
-int run(const std::string& args) {
-  return airgrain::testing::run_command(std::string(AIRGRAIN_MESHFREE_EXE) + " " + args +
-                                        " --quiet > /dev/null 2>&1");
+using airgrain::testing::read_text;
+int run(const std::string& a) {
+  return airgrain::testing::run_quietly(AIRGRAIN_MESHFREE_EXE, a);
 }
-
 std::string read(const fs::path& p) {
-  return airgrain::testing::read_text(p);
+  return read_text(p);
 }
 
 double json_number(const std::string& json, const std::string& object, const std::string& key) {
