@@ -4,14 +4,10 @@
 // histories, the cloud regenerated around the same grains, u, p, u' and the BDF2 history are all
 // restored), with Navier-Stokes air; a checkpoint of another cloud, a directory without
 // checkpoints and the study mode exit with 2 and change nothing.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 

@@ -4,14 +4,10 @@
 // ball: Luck & Mehta 1993; here checked against the same equations solved in the test), the floor
 // follows z_0 + A (1 - cos omega t) and never goes below z_0, and the scene's vibrated take has
 // chains of 2 ... 20 grains to fit where the settled bed is a single chain.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
