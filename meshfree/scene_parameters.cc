@@ -63,6 +63,13 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "continuity equations kept, one multiplier) or pinned node (p = 0 at one "
                     "node, whose continuity equation is dropped; a slowly growing mode lives "
                     "next to it in the dense bed)");
+  prm.declare_entry("tau time step floor", "0.0375", Double(0, 10),
+                    "floor on the time step in the inertial term of tau, in units of the viscous "
+                    "time h^2/nu: tau's 2 beta0/dt_air becomes 2 beta0/max(dt_air, this h^2/nu), "
+                    "so the pressure stabilization does not vanish as dt_air shrinks (0: the "
+                    "classic tau, with which the dense bed has a slowly growing mode at every "
+                    "dt_air <= 5e-6 s under BDF2; docs/meshfree.md §7b: at 6/d the floor must lie "
+                    "in about 0.030-0.043, and BDF2 steps below 0.27 x the floor are unstable)");
   prm.declare_entry("model", "navier stokes", Selection("navier stokes|stokes"),
                     "flow equations of the air");
   prm.declare_entry("density", "1.2", Double(1e-3, 1e4), "air density [kg/m^3] (Table II)");
@@ -126,10 +133,15 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
                                        : PressureLevel::pinned_node;
   s.assembly.flow.density = prm.get_double("density");
   s.assembly.flow.viscosity = prm.get_double("viscosity");
+  const double tau_floor = prm.get_double("tau time step floor");
   s.assembly.flow.tolerance = 1e-6; // Picard: max |du| / max |u| per air step
   s.assembly.flow.max_iterations = 30;
   prm.leave_subsection();
   s.assembly.cloud.cloud.spacing = s.bed.diameter / s.nodes_per_diameter;
+  // the floor in seconds: tau_time_step_floor h^2 / nu
+  s.assembly.flow.tau_dt_floor = tau_floor * s.assembly.cloud.cloud.spacing *
+                                 s.assembly.cloud.cloud.spacing * s.assembly.flow.density /
+                                 s.assembly.flow.viscosity;
   prm.enter_subsection("Run");
   s.end_time = prm.get_double("end time");
   s.max_air_steps = prm.get_integer("max air steps");

@@ -97,8 +97,11 @@ void VmsFlow<dim>::update_fine_scale(const std::array<Eigen::VectorXd, dim>& his
   for (int i = 0; i < n; ++i) {
     double a2 = 0;
     for (int c = 0; c < dim; ++c) a2 += a[c][i] * a[c][i];
-    const double t_dt = 2 * beta0 * inv_dt, t_adv = 2 * std::sqrt(a2) / h,
-                 t_vis = s.c_tau * nu / (h * h);
+    // the inertial term with the time step bounded below by tau_dt_floor (vms_flow.h): below
+    // the floor tau stays at its value at dt = floor instead of going to zero with dt
+    const double t_dt = s.dt > 0 && s.tau_dt_floor > s.dt ? 2 * beta0 / s.tau_dt_floor
+                                                          : 2 * beta0 * inv_dt,
+                 t_adv = 2 * std::sqrt(a2) / h, t_vis = s.c_tau * nu / (h * h);
     tau[i] = 1.0 / std::sqrt(t_dt * t_dt + t_adv * t_adv + t_vis * t_vis);
   }
   // r_h = rho (beta0 u - history)/dt + rho a.grad u - mu Lap u - f

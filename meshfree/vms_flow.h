@@ -11,7 +11,8 @@
 // an O(h^m)-consistent term that stabilizes equal-order velocity-pressure collocation (no
 // checkerboard modes). Because R_m is zero at converged pore nodes, u' (and its advection) acts
 // only during the Picard iterations; it is no subgrid model at convergence (see docs/meshfree.md).
-//   tau = [ (2 beta_0/dt)^2 + (2 |u_h + u'| / h)^2 + (C_tau nu / h^2)^2 ]^(-1/2).
+//   tau = [ (2 beta_0/max(dt, dt_floor))^2 + (2 |u_h + u'| / h)^2 + (C_tau nu / h^2)^2 ]^(-1/2)
+// (dt_floor = FlowSettings::tau_dt_floor, 0 by default: the classic tau).
 // Time: BDF2 (BDF1 on the first step), or the steady equations (dt = 0). Nonlinearity: Picard
 // iterations (Oseen linearization). Boundaries: grain surfaces no-slip with the grain's rigid
 // motion u = U + omega x (x - X) and the normal momentum equation for p; walls no-slip; pressure
@@ -57,6 +58,19 @@ struct FlowSettings {
   FlowModel model = FlowModel::navier_stokes;
   bool fine_scale_advection = true; // advect with u_h + u' (VMS cross term)
   double c_tau = 12;                // C_tau of tau
+  // Floor on the time step in tau's inertial term, s: t_dt = 2 beta0 / max(dt, tau_dt_floor).
+  // 0 (the default): the classic t_dt = 2 beta0 / dt, so tau -> dt / (2 beta0) and the pressure
+  // stabilization (tau/rho)(L - div grad) p vanishes as dt -> 0 (the small-time-step weakness of
+  // residual-based stabilization, Hsu, Bazilevs, Calo, Tezduyar & Hughes, CMAME 199 (2010) 828).
+  // Measured in the dense bed of the chain scene (Arnoldi on the step map, docs/meshfree.md §7b):
+  // below tau ~ 2.1e-6 s = 0.0105 h^2/nu a real mode lambda ~ +1 nu/h^2 grows (classic tau:
+  // |mu| 1.024 per BDF2 step at dt 4.5e-6 s, 1.053 at 1.1e-6 s); for any fixed tau the operator
+  // also has a complex pair lambda ~ (0.42 +- 1.8 i) / tau, which a BDF step damps only while
+  // dt / tau >= 0.8 (BDF2) or 0.25 (BDF1). The classic tau keeps dt / tau = 2 beta0 (damped); a
+  // floor keeps tau above the slow mode's limit but brings the pair back for dt < 0.27 floor
+  // (BDF2). The chain scene uses 0.0375 h^2/nu (scene_parameters.cc). Stokes runs keep one LU
+  // per (dt, beta0) as before.
+  double tau_dt_floor = 0;
   int max_iterations = 40;
   double tolerance = 1e-9; // Picard: max |du| / max |u|
   // Picard under-relaxation: u <- u + omega (u_solved - u) (same for p); 1 = plain Picard. Steady

@@ -16,14 +16,14 @@
 
 #include <gtest/gtest.h>
 
-#include "granular/dem_system.h"
-#include "granular/time_step.h"
-#include "meshfree/assembly_bed.h"
 #include "meshfree/moving_grains.h"
 #include "tests/measured.h"
+#include "tests/meshfree/dense_bed.h"
 
 using namespace airgrain;
 using namespace airgrain::meshfree;
+using airgrain::meshfree::test_beds::Bed;
+using airgrain::meshfree::test_beds::settled_bed;
 
 namespace {
 
@@ -33,35 +33,10 @@ struct BedRun {
 };
 
 BedRun run_bed(int surface_pressure_order, PressureLevel level, int steps) {
-  PlaneBedSettings b; // the small scene: 60 grains, 12 per row, 330 +- 33 um
-  b.grains = 60;
-  b.width = 12 * (b.diameter + b.spread) * (1 + b.gap);
-  b.floor = 0.5 * b.diameter;
-  DemSettings ds;
-  ds.grain_material.youngs_modulus = 5e7;
-  ds.grain_material.density = b.density;
-  ds.wall_material = ds.grain_material;
-  const double r = 0.5 * (b.diameter - b.spread);
-  const double mass = b.density * 4.0 / 3.0 * M_PI * r * r * r;
-  const double e = effective_youngs_modulus(ds.grain_material, ds.grain_material);
-  ds.dt = std::min(0.2 * rayleigh_time(r, ds.grain_material),
-                   hertz_contact_time(0.5 * mass, 0.5 * r, e, 0.5) / 15);
-  DemSystem dem(ds);
-  dem.periodic.periodic[0] = true;
-  dem.periodic.lo = {0, -1, -1};
-  dem.periodic.hi = {b.width, 1, 1};
-  dem.walls.push_back(Wall::plane("floor", {0, 0, b.floor}, {0, 0, 1}));
-  const PlaneBed bed = fill_plane_bed(dem, b, 0.2);
-  const double height = bed.top + 4 * b.diameter; // headroom 4 d, as the case file
-  std::vector<Grain<2>> g(dem.particles.n_local());
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    g[i].centre = Point<2>(dem.particles.x[i].x, dem.particles.x[i].z);
-    g[i].radius = 0.8 * dem.particles.radius[i]; // the scene's air radius factor
-  }
-  MovingCloudSettings<2> ms;
-  ms.cloud.box = Point<2>(b.width, height);
-  ms.cloud.spacing = b.diameter / 6;
-  ms.stencil_factor = 2;
+  const Bed bed = settled_bed();
+  const auto& g = bed.grains;
+  const auto& ms = bed.cloud;
+  const double height = bed.height;
   FlowSettings fs;
   fs.model = FlowModel::stokes;
   fs.body_force = {0, 65.0 / height, 0}; // dp = 65 Pa as a mean gradient (assembly.h)

@@ -1,0 +1,89 @@
+// Small air steps in the dense bed of the chain scene (issue #7; docs/meshfree.md §7b): the
+// residual-based tau of vms_flow.h with and without the scene's floor on its time step.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "meshfree/moving_grains.h"
+#include "tests/measured.h"
+#include "tests/meshfree/dense_bed.h"
+
+using namespace airgrain;
+using namespace airgrain::meshfree;
+using airgrain::meshfree::test_beds::Bed;
+using airgrain::meshfree::test_beds::settled_bed;
+
+namespace {
+
+// Growth of a perturbation in the bed at rest with the scene's settings (linear surface pressure,
+// zero-mean pressure, Stokes, no drive: the homogeneous problem, whose solution must decay): a
+// random velocity on the pore nodes, then `steps` air steps of dt (BDF1, then BDF2 as in the
+// scene) with tau's time-step floor `tau_floor` (s). Returns |u|_2 over the pore nodes per step.
+std::vector<double> perturbation_norms(const Bed& bed, double dt, double tau_floor, int steps) {
+  FlowSettings fs;
+  fs.model = FlowModel::stokes;
+  fs.wall_pressure_order = 1;
+  fs.pressure_level = PressureLevel::zero_mean;
+  fs.dt = dt;
+  fs.tau_dt_floor = tau_floor;
+  MovingGrainFlow<2> air(bed.cloud, fs, bed.grains);
+  auto s = air.state();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (std::size_t i = 0; i < air.cloud().size(); ++i)
+    for (int c = 0; c < 2; ++c)
+      s.u[c][i] = air.cloud().kind[i] == NodeKind::pore ? normal(rng) : 0.0;
+  air.restore(s);
+  std::vector<double> norms;
+  for (int k = 0; k < steps; ++k) {
+    air.advance();
+    double n2 = 0;
+    for (std::size_t i = 0; i < air.cloud().size(); ++i)
+      if (air.cloud().kind[i] == NodeKind::pore)
+        n2 += std::pow(air.flow().u[0][i], 2) + std::pow(air.flow().u[1][i], 2);
+    norms.push_back(std::sqrt(n2));
+  }
+  return norms;
+}
+
+} // namespace
+
+// Small air steps (issue #7: the moving bed stopped at 3e-4 s once the Courant control had halved
+// dt_air to 2.3e-6 and 1.1e-6 s). With the classic tau, tau ~ dt / (2 beta0) and the pressure
+// stabilization fades with dt: below tau ~ 2.3e-6 s a real mode with lambda ~ +1 nu/h^2 grows
+// (|mu| of the BDF2 step map 1.024 at 4.5e-6 s, 1.053 at 1.1e-6 s; Arnoldi, docs/meshfree.md
+// §7b). The scene's floor on tau's time step (`Air/tau time step floor` = 0.0375 h^2/nu) keeps tau
+// at its value at dt = 7.5e-6 s (largest |mu| 0.9957 at 4.5e-6 s, 0.9974 at 2.3e-6 s). Measured
+// here as the growth of a random perturbation of the homogeneous problem over the last 20 of 50
+// BDF2 steps at dt_air = 2 DEM steps (2.3e-6 s), the smallest air step the small case reaches.
+TEST(DenseBed, TauTimeStepFloorRemovesTheSlowModeAtSmallSteps) {
+  const Bed bed = settled_bed();
+  const double h = bed.cloud.cloud.spacing, nu = 1.82e-5 / 1.2;
+  const double floor = 0.0375 * h * h / nu; // the scene's default, s
+  const double dt = 2 * bed.dem_dt;
+  const int steps = 50, window = 20;
+  auto growth = [&](double tau_floor) {
+    const auto n = perturbation_norms(bed, dt, tau_floor, steps);
+    return n[steps - 1] / n[steps - 1 - window];
+  };
+  const double classic = growth(0), floored = growth(floor);
+  std::printf("perturbation |u|_2 over the last %d of %d BDF2 steps of %.3g s: classic tau x%.4f, "
+              "tau floor %.3g s x%.4f\n",
+              window, steps, dt, classic, floor, floored);
+  airgrain::testing::report_measured(
+      "meshfree dense bed, dt 2.3e-6 s, classic tau: perturbation growth over 20 steps", classic,
+      1.1, 0.1, "the slow mode of the fading stabilization (|mu| 1.02-1.05 per step by Arnoldi)");
+  airgrain::testing::report_measured(
+      "meshfree dense bed, dt 2.3e-6 s, tau floor 0.0375 h^2/nu: growth over 20 steps", floored,
+      0.9, 0.1, "decaying (largest |mu| 0.9974 per step by Arnoldi)");
+  // The classic tau: the perturbation grows. 1 is the limit (a stable step map shrinks it); the
+  // window starts after 30 steps so that the fast decaying part of the random start is gone, but
+  // slow decaying modes are still in it and pull the measured growth below the mode's own
+  // 1.02^20 ~ 1.5 (measured ~1.15)
+  EXPECT_GT(classic, 1.0);
+  // with the floor every mode decays: the perturbation shrinks over the window (measured ~0.88)
+  EXPECT_LT(floored, 1.0);
+}
