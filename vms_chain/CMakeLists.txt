@@ -6,8 +6,16 @@ add_library(airgrain_chain STATIC
   chain_dynamics.cc
   chain_parameters.cc
   chain_pictures.cc
-  chain_run.cc)
-target_link_libraries(airgrain_chain PUBLIC airgrain_granular airgrain_analysis)
+  chain_run.cc
+  cross_flow.cc)
+# The CGAL Mesh_3 mesher of the cross-flow air in a library of its own, so that CGAL's compile
+# options (-frounding-math) stay on that one file.
+add_library(airgrain_chain_mesh STATIC cross_flow_mesh.cc)
+target_link_libraries(airgrain_chain_mesh PUBLIC airgrain_granular)
+if(TARGET CGAL::CGAL)
+  target_link_libraries(airgrain_chain_mesh PRIVATE CGAL::CGAL)
+endif()
+target_link_libraries(airgrain_chain PUBLIC airgrain_granular airgrain_analysis airgrain_chain_mesh)
 
 add_executable(airgrain-chain main.cc)
 target_link_libraries(airgrain-chain PRIVATE airgrain_chain)

@@ -1,0 +1,101 @@
+#pragma once
+// The 3D air flow across a chain of beads (paper Fig. 4 a: air crossing the chain from its lower
+// side): steady incompressible Stokes or Navier–Stokes flow on the tetrahedral mesh of
+// vms_chain/cross_flow_mesh.h, Taylor–Hood P2–P1 elements (FE_SimplexP, inf-sup stable, no
+// stabilization), Picard (Oseen) iteration for the convective term, FGMRES with the block
+// upper-triangular preconditioner of deal.II step-22/step-57: one Trilinos ML AMG V-cycle on the
+// velocity block A and the pressure mass matrix scaled by 1/mu (ILU) for the Schur complement
+// S = B A^-1 B^T ≈ M_p / mu (Silvester & Wathen 1994; Elman, Silvester & Wathen 2014, ch. 9).
+//
+// Weak form, u the velocity, p the pressure, w the previous Picard iterate (w = 0: Stokes):
+//   ∫ 2 mu eps(u):eps(v) + rho (w·∇u)·v - p div v - q div u dV = ∫_inlet p_in v_y dA
+// (symmetric-gradient form: the natural boundary condition is the traction sigma n).
+// Boundary conditions: beads no-slip; drive `pressure_drop` (the chain): normal traction -p_in n
+// with zero tangential velocity on the inlet y = y_lo, traction 0 with zero tangential velocity on
+// the outlet y = y_hi; side walls z = ±W and end walls x = x_lo, x_hi: slip (u·n = 0, zero
+// tangential traction; the mirror images make a sheet of parallel chains spaced 2W) or no-slip.
+// Drive `uniform_stream` (validation): u = (0, U, 0) on the inlet and on the side walls (the frame
+// of a sphere moving at U along a tube at rest), traction-free outlet.
+//
+// Forces on bead b (on it, by the air) [N]: `total`, the consistent reaction
+//   F_k = -R(u, p; e_k phi_b),  phi_b = sum of the velocity shape functions of b's surface nodes,
+// R the momentum residual above (the discrete analogue of ∮ sigma n_b dA; exact momentum balance
+// of the discrete solution), and the surface integrals ∮ -p n_b dA (`pressure`) and
+// ∮ 2 mu eps(u) n_b dA (`viscous`), n_b the bead's outward normal.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vms_chain/cross_flow_mesh.h"
+
+namespace airgrain::chain {
+
+enum class CrossFlowDrive { pressure_drop, uniform_stream };
+
+struct CrossFlowSettings {
+  CrossFlowGeometry geometry;
+  double density = 1.2;       // rho [kg/m^3]
+  double viscosity = 1.82e-5; // mu [Pa s]
+  bool stokes = true;         // false: Navier–Stokes by Picard iteration
+  CrossFlowDrive drive = CrossFlowDrive::pressure_drop;
+  double inlet_pressure = 20;  // p_in [Pa] (pressure_drop; the outlet is at 0)
+  double stream_velocity = 1;  // U [m/s] (uniform_stream)
+  bool slip_side_walls = true; // z walls (box) / the mantle is always u = U in uniform_stream
+  bool slip_end_walls = true;  // x walls
+  unsigned max_picard_iterations = 40;
+  double picard_tolerance = 1e-6; // on the relative change of u between iterates
+  double linear_tolerance = 1e-9; // FGMRES, relative residual
+  unsigned max_linear_iterations = 1500;
+};
+
+struct CrossFlowForce {
+  std::array<double, 3> total{}, pressure{}, viscous{}; // [N]
+};
+
+struct CrossFlowResult {
+  bool converged = false;
+  std::string message;
+  unsigned picard_iterations = 0, linear_iterations = 0;
+  unsigned n_cells = 0, n_dofs = 0, n_bead_faces = 0;
+  double mesh_seconds = 0, wall_seconds = 0;
+  double picard_change = 0; // last relative change of u
+  std::vector<CrossFlowForce> bead_force;
+  std::array<double, 3> wall_force{};                // surface integral over side + end walls [N]
+  std::array<double, 3> wall_reaction{};             // consistent reaction on the walls [N]
+  double max_velocity = 0, mean_outlet_velocity = 0; // [m/s]
+  double flow_rate = 0;                              // through the outlet [m^3/s]
+  double inlet_area = 0;                             // [m^2]
+  double convective_flux = 0; // ∫ rho (u·∇u)_y dV = net y-momentum outflow [N]
+};
+
+class CrossFlow {
+public:
+  explicit CrossFlow(const CrossFlowSettings& s);
+  ~CrossFlow();
+  CrossFlow(const CrossFlow&) = delete;
+  CrossFlow& operator=(const CrossFlow&) = delete;
+
+  const CrossFlowResult& solve();
+  const CrossFlowResult& result() const;
+  // |u| and p at the centres of an nx x ny pixel grid on the plane z = z0 over [x_lo, x_hi] x
+  // [y_lo, y_hi] (index iy * nx + ix), NaN outside the air.
+  struct Raster {
+    std::vector<double> speed, pressure;
+  };
+  Raster raster(int nx, int ny, double x_lo, double x_hi, double y_lo, double y_hi,
+                double z0 = 0) const;
+  void write_vtu(const std::string& path) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes <prefix>cross_flow_speed.png and <prefix>cross_flow_pressure.png: |u| and p on the
+// plane z = 0 through the chain axis; returns the file names.
+std::vector<std::string> write_cross_flow_pictures(const CrossFlow& flow,
+                                                   const CrossFlowGeometry& g,
+                                                   const std::string& prefix);
+
+} // namespace airgrain::chain
