@@ -66,13 +66,18 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "Delta p on the lower side of the chain above ambient [Pa] (paper: 20); "
                     "applied as the prescribed pressure load Delta p pi R^2 per bead, or as the "
                     "pressure difference that drives the air flow (model = flow)");
-  prm.declare_entry("model", "prescribed", Patterns::Selection("prescribed|flow"),
+  prm.declare_entry("model", "prescribed", Patterns::Selection("prescribed|flow|cross flow"),
                     "prescribed: Delta p pi R^2 on every bead, across the chain (+y); flow: the "
                     "steady air flow along the chain axis, the chain on the axis of a tube, solved "
                     "by the SUPG/PSPG-stabilized axisymmetric Navier-Stokes model "
                     "(vms_chain/axisymmetric_flow.h), driven by Delta p between the tube's inlet "
                     "and outlet; the pressure + shear force on each bead loads the breakage stage "
-                    "(along the chain axis)");
+                    "(along the chain axis); cross flow: the steady 3D air flow across the chain "
+                    "(the paper's Fig. 4 a), the chain in a channel from y = -L_in to y = +L_out "
+                    "driven by Delta p between those planes, solved by Taylor-Hood P2-P1 Stokes or "
+                    "Navier-Stokes on a CGAL tetrahedral mesh (vms_chain/cross_flow.h); the "
+                    "pressure + viscous force on each bead (all 3 components, constant in time) "
+                    "loads the breakage stage");
   prm.enter_subsection("Flow");
   prm.declare_entry("tube radius", "2", Patterns::Double(1.2, 1000),
                     "Radius of the tube around the chain, in bead radii");
@@ -93,6 +98,45 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("linear solver", "gmres ilu", Patterns::Selection("gmres ilu|gmres amg|direct"),
                     "GMRES with Trilinos ILU(2) or ML AMG, or the direct Amesos KLU solve; GMRES "
                     "falls back to the direct solve when it does not converge");
+  prm.leave_subsection();
+  prm.enter_subsection("Cross flow");
+  prm.declare_entry("equations", "navier-stokes", Patterns::Selection("stokes|navier-stokes"),
+                    "stokes: Re = 0; navier-stokes: the convective term by Picard iteration (air "
+                    "density and viscosity: Air load/Flow)");
+  prm.declare_entry(
+      "inlet length", "2", Patterns::Double(0.6, 100),
+      "Distance from the chain axis to the inlet plane y = -L_in, in diameters sigma");
+  prm.declare_entry("outlet length", "2", Patterns::Double(0.6, 100),
+                    "Distance from the chain axis to the outlet plane y = +L_out, in diameters");
+  prm.declare_entry("half width", "1", Patterns::Double(0.6, 100),
+                    "Side walls at z = +-W, W in diameters");
+  prm.declare_entry("end gap", "0.5", Patterns::Double(0.1, 100),
+                    "Gap between an end bead's surface and the end wall x = x_lo, x_hi, in "
+                    "diameters");
+  prm.declare_entry("side walls", "slip", Patterns::Selection("slip|no slip"),
+                    "z = +-W: slip (u_z = 0, no shear: the mirror images make a sheet of parallel "
+                    "chains spaced 2W) or no-slip");
+  prm.declare_entry("end walls", "slip", Patterns::Selection("slip|no slip"),
+                    "x = x_lo, x_hi: slip (u_x = 0) or no-slip");
+  prm.declare_entry("neck radius", "0.3", Patterns::Double(0.01, 0.6),
+                    "Radius of the solid neck that fills the cusp between touching beads, in bead "
+                    "radii (as Air load/Flow/neck radius)");
+  prm.declare_entry("bead cell size", "0.3", Patterns::Double(0.02, 2),
+                    "Target tetrahedron edge on the beads, in bead radii");
+  prm.declare_entry("far cell size", "1.5", Patterns::Double(0.05, 20),
+                    "Largest tetrahedron edge, away from the beads, in bead radii");
+  prm.declare_entry("size growth", "0.4", Patterns::Double(0, 10),
+                    "Growth of the cell size per unit distance from the nearest bead");
+  prm.declare_entry("picard iterations", "40", Patterns::Integer(1, 500),
+                    "Most nonlinear iterations per load level (navier-stokes); the run fails "
+                    "(exit 3) above");
+  prm.declare_entry("picard tolerance", "1e-6", Patterns::Double(1e-14, 1e-1),
+                    "Relative change of the velocity between iterates at convergence");
+  prm.declare_entry("continuation steps", "3", Patterns::Integer(1, 50),
+                    "Load levels of the Navier-Stokes solve, Delta p r^-(K-1), ..., Delta p (from "
+                    "the Stokes solution at the lowest); each: one Picard step, then Newton");
+  prm.declare_entry("continuation ratio", "5", Patterns::Double(1, 1000),
+                    "r, the load ratio between continuation levels");
   prm.leave_subsection();
   prm.leave_subsection();
 
@@ -214,7 +258,10 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
 
   prm.enter_subsection("Air load");
   dynamics.pressure_difference = prm.get_double("pressure difference");
-  air_load = prm.get("model") == "flow" ? AirLoadModel::flow : AirLoadModel::prescribed;
+  const std::string air_model = prm.get("model");
+  air_load = air_model == "flow"         ? AirLoadModel::flow
+             : air_model == "cross flow" ? AirLoadModel::cross_flow
+                                         : AirLoadModel::prescribed;
   prm.enter_subsection("Flow");
   {
     const double r = 0.5 * dynamics.diameter, spacing = dynamics.diameter - dynamics.overlap;
@@ -244,6 +291,47 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     const double a_overlap = std::sqrt(r * r - 0.25 * spacing * spacing);
     if (air_load == AirLoadModel::flow && flow.neck_radius <= a_overlap)
       reject_parameter(file, "Air load/Flow/neck radius", text(flow.neck_radius / r),
+                       "above the overlap's contact radius " + text(a_overlap / r) +
+                           " (in bead radii)");
+  }
+  prm.leave_subsection();
+  prm.enter_subsection("Cross flow");
+  {
+    // The chain along x centred at the origin, the flow along +y, the channel around it.
+    const double r = 0.5 * dynamics.diameter, sigma = dynamics.diameter;
+    const double spacing = dynamics.diameter - dynamics.overlap;
+    CrossFlowSettings& c = cross_flow;
+    c = CrossFlowSettings{};
+    CrossFlowGeometry& g = c.geometry;
+    g.centres.clear();
+    for (int i = 0; i < dynamics.n_beads; ++i)
+      g.centres.push_back({(i - 0.5 * (dynamics.n_beads - 1)) * spacing, 0.0, 0.0});
+    g.bead_radius = r;
+    g.neck_radius = dynamics.n_beads > 1 ? prm.get_double("neck radius") * r : 0.0;
+    const double end_gap = prm.get_double("end gap") * sigma;
+    g.x_lo = g.centres.front()[0] - r - end_gap, g.x_hi = g.centres.back()[0] + r + end_gap;
+    g.y_lo = -prm.get_double("inlet length") * sigma,
+    g.y_hi = prm.get_double("outlet length") * sigma;
+    g.z_lo = -prm.get_double("half width") * sigma, g.z_hi = -g.z_lo;
+    g.bead_size = prm.get_double("bead cell size") * r;
+    g.far_size = prm.get_double("far cell size") * r;
+    g.growth = prm.get_double("size growth");
+    if (g.far_size < g.bead_size)
+      reject_parameter(file, "Air load/Cross flow/far cell size", text(g.far_size / r),
+                       "at least the bead cell size " + text(g.bead_size / r) + " (in bead radii)");
+    c.density = flow.density, c.viscosity = flow.viscosity; // Air load/Flow/air density, viscosity
+    c.stokes = prm.get("equations") == "stokes";
+    c.drive = CrossFlowDrive::pressure_drop;
+    c.inlet_pressure = dynamics.pressure_difference;
+    c.slip_side_walls = prm.get("side walls") == "slip";
+    c.slip_end_walls = prm.get("end walls") == "slip";
+    c.max_picard_iterations = unsigned(prm.get_integer("picard iterations"));
+    c.picard_tolerance = prm.get_double("picard tolerance");
+    c.continuation_steps = unsigned(prm.get_integer("continuation steps"));
+    c.continuation_ratio = prm.get_double("continuation ratio");
+    const double a_overlap = std::sqrt(r * r - 0.25 * spacing * spacing);
+    if (air_load == AirLoadModel::cross_flow && dynamics.n_beads > 1 && g.neck_radius <= a_overlap)
+      reject_parameter(file, "Air load/Cross flow/neck radius", text(g.neck_radius / r),
                        "above the overlap's contact radius " + text(a_overlap / r) +
                            " (in bead radii)");
   }
@@ -325,8 +413,9 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
                        "a friction law with Prestress/model = 3d and more than 2 beads (the inner "
                        "beads of a frictionless straight chain are a mechanism)");
     if (air_load != AirLoadModel::prescribed)
-      reject_parameter(file, "Air load/model", "flow",
-                       "prescribed with Prestress/model = 3d (the flow solver is axisymmetric)");
+      reject_parameter(
+          file, "Air load/model", air_load == AirLoadModel::flow ? "flow" : "cross flow",
+          "prescribed with Prestress/model = 3d (the 3D prestress has no flow hookup)");
   }
 
   prm.enter_subsection("Study");

@@ -7,6 +7,7 @@
 #include "vms_chain/bead_contact.h"
 #include "vms_chain/chain_3d.h"
 #include "vms_chain/chain_dynamics.h"
+#include "vms_chain/cross_flow.h"
 
 namespace dealii {
 class ParameterHandler;
@@ -16,7 +17,7 @@ namespace airgrain::chain {
 
 enum class ChainMode { chain, accuracy_study, lifetime_sweep };
 enum class ContactModulus { galerkin, hertz };
-enum class AirLoadModel { prescribed, flow };
+enum class AirLoadModel { prescribed, flow, cross_flow };
 enum class PrestressModel { axisymmetric, three_d };
 
 // One resolution of the 3D accuracy study.
@@ -35,6 +36,7 @@ struct ChainParameters {
   ChainDynamicsSettings dynamics; // the breakage stage
   AirLoadModel air_load = AirLoadModel::prescribed;
   AxisymmetricFlowSettings flow; // the air flow along the chain (air_load = flow)
+  CrossFlowSettings cross_flow;  // the 3D air flow across the chain (air_load = cross_flow)
   ContactModulus contact_modulus = ContactModulus::galerkin;
   bool compare_with_hertz_chain = true;
   bool accept_unsafe_dt = false;

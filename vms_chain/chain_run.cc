@@ -2,6 +2,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include "vms_chain/chain_3d.h"
 #include "vms_chain/chain_parameters.h"
 #include "vms_chain/chain_pictures.h"
+#include "vms_chain/cross_flow.h"
 #include "vms_chain/hertz.h"
 
 namespace airgrain::chain {
@@ -297,6 +299,87 @@ int ChainRun::run_chain_study() {
                 << " Newton iterations, " << num(fr.wall_seconds) << " s; max |u| "
                 << num(fr.max_velocity) << " m/s; force per bead " << num(total / d.n_beads)
                 << " N along the chain (prescribed dp pi R^2 = " << num(f_prescribed) << " N)\n";
+  }
+
+  // The 3D air flow across the chain (paper Fig. 4 a), solved once: its per-bead forces are the
+  // constant air load of the breakage stage.
+  if (p_.air_load == AirLoadModel::cross_flow) {
+    const int t_air =
+        timers_.add("air cross flow", TimerTable::Kind::effect,
+                    "Taylor-Hood 3D Stokes/Navier-Stokes across the chain (CGAL mesh)");
+    CrossFlowSettings cs = p_.cross_flow;
+    cs.verbose = !quiet;
+    CrossFlow flow(cs);
+    CrossFlowResult fr;
+    {
+      auto sc = timers_.scope(t_air);
+      fr = flow.solve();
+    }
+    figure("cross_flow_converged", fr.converged ? 1 : 0);
+    figure("cross_flow_dofs", fr.n_dofs);
+    figure("cross_flow_cells", fr.n_cells);
+    figure("cross_flow_picard_iterations", fr.picard_iterations);
+    figure("cross_flow_linear_iterations", fr.linear_iterations);
+    figure("cross_flow_mesh_seconds", fr.mesh_seconds);
+    figure("cross_flow_wall_seconds", fr.wall_seconds);
+    if (!fr.converged) {
+      write_manifest();
+      std::cerr << "airgrain-chain: the air cross flow did not converge: " << fr.message << "\n";
+      return exit_numerical_instability;
+    }
+    const double r = p_.bead.radius, f_prescribed = p_.dynamics.pressure_difference * M_PI * r * r;
+    std::array<double, 3> total{0, 0, 0}, total_surface{0, 0, 0};
+    d.air_forces.assign(p_.dynamics.n_beads, Vec3{0, 0, 0});
+    {
+      auto sc = timers_.scope(t_out);
+      flow.write_vtu(dir_->file("cross_flow.vtu"));
+      write_cross_flow_pictures(flow, cs.geometry, dir_->file(""));
+      SeriesCsv csv(dir_->file("bead_air_force.csv"),
+                    {"bead", "x [m]", "F_x [N]", "F_y [N]", "F_z [N]", "F_y pressure part [N]",
+                     "F_y viscous part [N]", "prescribed dp pi R^2 [N]", "F_y / prescribed"});
+      for (int i = 0; i < p_.dynamics.n_beads; ++i) {
+        const CrossFlowForce& f = fr.bead_force[i];
+        d.air_forces[i] = {f.total[0], f.total[1], f.total[2]}; // chain frame: x along, y across
+        for (int c = 0; c < 3; ++c)
+          total[c] += f.total[c], total_surface[c] += f.pressure[c] + f.viscous[c];
+        csv.row({double(i + 1), cs.geometry.centres[i][0], f.total[0], f.total[1], f.total[2],
+                 f.pressure[1], f.viscous[1], f_prescribed, f.total[1] / f_prescribed});
+      }
+    }
+    const int n = p_.dynamics.n_beads;
+    figure("cross_flow_total_force_y_N", total[1]);
+    figure("cross_flow_mean_bead_force_y_N", total[1] / n);
+    figure("cross_flow_first_bead_force_y_N", fr.bead_force.front().total[1]);
+    figure("cross_flow_middle_bead_force_y_N", fr.bead_force[n / 2].total[1]);
+    figure("cross_flow_total_force_x_N", total[0]);
+    figure("cross_flow_total_force_z_N", total[2]);
+    figure("cross_flow_surface_integral_total_y_N", total_surface[1]);
+    figure("prescribed_bead_force_N", f_prescribed);
+    figure("cross_flow_mean_bead_force_over_prescribed", total[1] / n / f_prescribed);
+    figure("cross_flow_wall_force_y_N", fr.wall_reaction[1]);
+    // y momentum balance of the channel: dp A = beads + walls + net momentum outflow
+    figure("cross_flow_force_balance", (total[1] + fr.wall_reaction[1] + fr.convective_flux) /
+                                           (p_.dynamics.pressure_difference * fr.inlet_area));
+    figure("cross_flow_rate_m3_per_s", fr.flow_rate);
+    figure("cross_flow_mean_velocity_m_per_s", fr.mean_outlet_velocity);
+    figure("cross_flow_max_speed_m_per_s", fr.max_velocity);
+    // Re = rho u sigma / mu with the largest speed (in the gaps between the beads and the walls)
+    const double re = cs.density * fr.max_velocity * p_.dynamics.diameter / cs.viscosity;
+    figure("cross_flow_reynolds_max_speed_sigma", re);
+    const double mach = fr.max_velocity / 343.0; // speed of sound in air at 20 C
+    figure("cross_flow_max_mach_number", mach);
+    if (mach > 0.3 || re > 1000)
+      std::cerr << "airgrain-chain: warning: the air cross flow reaches Mach " << num(mach)
+                << " and Re " << num(re)
+                << "; the steady laminar incompressible model is outside its range there\n";
+    if (!quiet)
+      std::cerr << "air cross flow: " << fr.n_cells << " tetrahedra, " << fr.n_dofs << " dofs, "
+                << fr.picard_iterations << " Picard iterations, " << fr.linear_iterations
+                << " FGMRES iterations, " << num(fr.wall_seconds) << " s (mesh "
+                << num(fr.mesh_seconds) << " s); max |u| " << num(fr.max_velocity) << " m/s, Re "
+                << num(re) << "; force per bead " << num(total[1] / n)
+                << " N across the chain = " << num(total[1] / n / f_prescribed)
+                << " x prescribed dp pi R^2\n";
   }
 
   // 3. Breakage of the floating chain: the FE-informed chain (contact modulus from the

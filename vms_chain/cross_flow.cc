@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -141,16 +142,19 @@ struct CrossFlow::Impl {
   // iterate at the quadrature points; zero for Stokes); pressure mass matrix in `mp`.
   void cell_system(const typename DoFHandler<3>::active_cell_iterator& cell, FEValues<3>& fv,
                    FEFaceValues<3>& ffv, const BlockVec* w, FullMatrix<double>& k,
-                   Vector<double>& f, FullMatrix<double>* mp) const {
+                   Vector<double>& f, FullMatrix<double>* mp, bool newton = false,
+                   double load = 1) const {
     const unsigned nd = fe.n_dofs_per_cell(), nq = fv.n_quadrature_points;
     fv.reinit(cell);
     k = 0, f = 0;
     if (mp) *mp = 0;
     std::vector<Tensor<1, 3>> wq(nq), phi(nd);
+    std::vector<Tensor<2, 3>> gwq(nq);
     std::vector<SymmetricTensor<2, 3>> eps(nd);
     std::vector<Tensor<2, 3>> grad(nd);
     std::vector<double> div(nd), q(nd);
     if (w) fv[vel].get_function_values(*w, wq);
+    if (w && newton) fv[vel].get_function_gradients(*w, gwq);
     const double mu = s.viscosity, rho = s.density;
     for (unsigned iq = 0; iq < nq; ++iq) {
       for (unsigned i = 0; i < nd; ++i) {
@@ -161,10 +165,14 @@ struct CrossFlow::Impl {
         q[i] = fv[pre].value(i, iq);
       }
       const double dx = fv.JxW(iq);
+      // Newton about w: rho [(w·∇)u + (u·∇)w] on the left, rho (w·∇)w on the right
+      if (w && newton)
+        for (unsigned i = 0; i < nd; ++i) f(i) += rho * ((gwq[iq] * wq[iq]) * phi[i]) * dx;
       for (unsigned i = 0; i < nd; ++i)
         for (unsigned j = 0; j < nd; ++j) {
           double a = 2 * mu * (eps[j] * eps[i]) - q[j] * div[i] - q[i] * div[j];
           if (w) a += rho * ((grad[j] * wq[iq]) * phi[i]);
+          if (w && newton) a += rho * ((gwq[iq] * phi[j]) * phi[i]);
           k(i, j) += a * dx;
           if (mp) (*mp)(i, j) += q[i] * q[j] * dx;
         }
@@ -175,11 +183,11 @@ struct CrossFlow::Impl {
           ffv.reinit(cell, fi);
           for (unsigned iq = 0; iq < ffv.n_quadrature_points; ++iq)
             for (unsigned i = 0; i < nd; ++i)
-              f(i) += s.inlet_pressure * ffv[vel].value(i, iq)[1] * ffv.JxW(iq);
+              f(i) += load * s.inlet_pressure * ffv[vel].value(i, iq)[1] * ffv.JxW(iq);
         }
   }
 
-  unsigned assemble_and_solve(const BlockVec* w) {
+  unsigned assemble_and_solve(const BlockVec* w, bool newton = false, double load = 1) {
     matrix = 0, mass = 0, rhs = 0;
     const QGaussSimplex<3> quad(3);
     const QGaussSimplex<2> fquad(3);
@@ -190,7 +198,7 @@ struct CrossFlow::Impl {
     Vector<double> f(nd);
     std::vector<types::global_dof_index> idx(nd);
     for (const auto& cell : dof.active_cell_iterators()) {
-      cell_system(cell, fv, ffv, w, k, f, &mp);
+      cell_system(cell, fv, ffv, w, k, f, &mp, newton, load);
       cell->get_dof_indices(idx);
       constraints.distribute_local_to_global(k, f, idx, matrix, rhs);
       constraints.distribute_local_to_global(mp, idx, mass);
@@ -218,8 +226,12 @@ struct CrossFlow::Impl {
     BlockVec x(partition, MPI_COMM_WORLD);
     if (w) x = *w;
     constraints.set_zero(x);
-    SolverControl control(s.max_linear_iterations, s.linear_tolerance * rhs.l2_norm());
-    SolverFGMRES<BlockVec> gmres(control, SolverFGMRES<BlockVec>::AdditionalData(100));
+    // Nonlinear steps: an inexact Newton/Picard solve to 100 x the final tolerance is enough (the
+    // iteration itself removes the rest); the Stokes and the last steps use linear_tolerance.
+    const double tol =
+        w ? std::max(s.linear_tolerance, s.nonlinear_linear_tolerance) : s.linear_tolerance;
+    SolverControl control(s.max_linear_iterations, tol * rhs.l2_norm());
+    SolverFGMRES<BlockVec> gmres(control, SolverFGMRES<BlockVec>::AdditionalData(150));
     gmres.solve(matrix, x, rhs, prec); // throws SolverControl::NoConvergence
     constraints.distribute(x);
     solution = x;
@@ -267,7 +279,7 @@ struct CrossFlow::Impl {
       fv[vel].get_function_gradients(solution, gv);
       for (unsigned iq = 0; iq < quad.size(); ++iq) {
         result.max_velocity = std::max(result.max_velocity, uv[iq].norm());
-        result.convective_flux += s.density * (gv[iq] * uv[iq])[1] * fv.JxW(iq);
+        if (!s.stokes) result.convective_flux += s.density * (gv[iq] * uv[iq])[1] * fv.JxW(iq);
       }
       cell->get_dof_indices(idx);
       bool touches = false;
@@ -322,28 +334,40 @@ struct CrossFlow::Impl {
     result = CrossFlowResult{};
     try {
       if (dof.n_dofs() == 0) setup();
-      result.linear_iterations += assemble_and_solve(nullptr);
+      // Continuation on the load (Navier–Stokes): Delta p_k = Delta p r^(K-k), k = 1..K; at each
+      // level a Picard step (robust far from the solution), then Newton steps until the relative
+      // change of u is below the tolerance. Stokes: one linear solve.
+      const unsigned levels = s.stokes ? 1 : std::max(1u, s.continuation_steps);
+      result.linear_iterations +=
+          assemble_and_solve(nullptr, false, std::pow(s.continuation_ratio, -double(levels - 1)));
       result.picard_iterations = 1;
-      result.converged = true;
-      if (!s.stokes) {
+      result.converged = s.stokes;
+      for (unsigned lv = 0; lv < levels && !s.stokes; ++lv) {
+        const double load = std::pow(s.continuation_ratio, -double(levels - 1 - lv));
         result.converged = false;
-        for (unsigned it = 1; it < s.max_picard_iterations; ++it) {
+        for (unsigned it = 0; it < s.max_picard_iterations; ++it) {
           const BlockVec previous = solution;
-          result.linear_iterations += assemble_and_solve(&previous);
+          result.linear_iterations += assemble_and_solve(&previous, it > 0, load);
           ++result.picard_iterations;
           BlockVec diff = solution;
           diff.block(0) -= previous.block(0);
           result.picard_change =
               diff.block(0).l2_norm() / std::max(solution.block(0).l2_norm(), 1e-300);
+          if (s.verbose)
+            std::fprintf(stderr, "cross flow: load %.4g, iteration %u (%s), change %.3e\n", load,
+                         it + 1, it > 0 ? "Newton" : "Picard", result.picard_change);
           if (result.picard_change < s.picard_tolerance) {
             result.converged = true;
             break;
           }
         }
-        if (!result.converged)
-          result.message =
-              "Picard iteration did not converge in " + std::to_string(s.max_picard_iterations) +
-              " iterations (relative change " + std::to_string(result.picard_change) + ")";
+        if (!result.converged) {
+          result.message = "the nonlinear iteration did not converge in " +
+                           std::to_string(s.max_picard_iterations) + " iterations at load " +
+                           std::to_string(load) + " (relative change " +
+                           std::to_string(result.picard_change) + ")";
+          break;
+        }
       }
       if (result.converged) forces();
     } catch (const SolverControl::NoConvergence& e) {

@@ -2,10 +2,11 @@
 // The 3D air flow across a chain of beads (paper Fig. 4 a: air crossing the chain from its lower
 // side): steady incompressible Stokes or Navier–Stokes flow on the tetrahedral mesh of
 // vms_chain/cross_flow_mesh.h, Taylor–Hood P2–P1 elements (FE_SimplexP, inf-sup stable, no
-// stabilization), Picard (Oseen) iteration for the convective term, FGMRES with the block
-// upper-triangular preconditioner of deal.II step-22/step-57: one Trilinos ML AMG V-cycle on the
-// velocity block A and the pressure mass matrix scaled by 1/mu (ILU) for the Schur complement
-// S = B A^-1 B^T ≈ M_p / mu (Silvester & Wathen 1994; Elman, Silvester & Wathen 2014, ch. 9).
+// stabilization), continuation on the load with one Picard (Oseen) step then Newton steps, FGMRES
+// with the block upper-triangular preconditioner of deal.II step-22/step-57: one Trilinos ML AMG
+// V-cycle on the velocity block A and the pressure mass matrix scaled by 1/mu (ILU) for the Schur
+// complement S = B A^-1 B^T ≈ M_p / mu (Silvester & Wathen 1994; Elman, Silvester & Wathen 2014,
+// ch. 9).
 //
 // Weak form, u the velocity, p the pressure, w the previous Picard iterate (w = 0: Stokes):
 //   ∫ 2 mu eps(u):eps(v) + rho (w·∇u)·v - p div v - q div u dV = ∫_inlet p_in v_y dA
@@ -43,9 +44,13 @@ struct CrossFlowSettings {
   double stream_velocity = 1;  // U [m/s] (uniform_stream)
   bool slip_side_walls = true; // z walls (box) / the mantle is always u = U in uniform_stream
   bool slip_end_walls = true;  // x walls
-  unsigned max_picard_iterations = 40;
-  double picard_tolerance = 1e-6; // on the relative change of u between iterates
-  double linear_tolerance = 1e-9; // FGMRES, relative residual
+  unsigned max_picard_iterations = 40; // per load level: one Picard step, then Newton
+  double picard_tolerance = 1e-6;      // on the relative change of u between iterates
+  unsigned continuation_steps = 3; // load levels (Navier–Stokes): Delta p r^-(K-1), ..., Delta p
+  double continuation_ratio = 5;   // r
+  bool verbose = false;            // one line per nonlinear iteration on stderr
+  double linear_tolerance = 1e-9;  // FGMRES, relative residual (Stokes)
+  double nonlinear_linear_tolerance = 1e-7; // FGMRES in the Picard/Newton steps
   unsigned max_linear_iterations = 1500;
 };
 

@@ -59,3 +59,48 @@ TEST(CrossFlowValidation, StokesSphereInCylinder) {
   // 3 %: the tolerance against the published wall factor.
   EXPECT_NEAR(k / bohlin_wall_factor(lambda), 1.0, 0.03);
 }
+
+// A short chain (3 touching beads, the paper's sigma and overlap, necks 0.3 R) across a channel
+// with no-slip side walls, Stokes, Delta p = 20 Pa: the y momentum balance of the channel,
+// Delta p A = sum of the bead forces + the wall shear (Stokes: no momentum flux), from the
+// consistent reactions and, independently, from the surface integrals of the traction.
+TEST(CrossFlowValidation, ChannelMomentumBalance) {
+  const double sigma = 330e-6, r = 0.5 * sigma, spacing = sigma * (1 - 2e-4);
+  CrossFlowSettings s;
+  CrossFlowGeometry& g = s.geometry;
+  for (int i = 0; i < 3; ++i) g.centres.push_back({(i - 1) * spacing, 0, 0});
+  g.bead_radius = r, g.neck_radius = 0.3 * r;
+  g.x_lo = -spacing - r - 0.5 * sigma, g.x_hi = -g.x_lo;
+  g.y_lo = -1.5 * sigma, g.y_hi = 1.5 * sigma, g.z_lo = -sigma, g.z_hi = sigma;
+  g.bead_size = env("CF_HB", 0.35) * r, g.far_size = 1.5 * r, g.growth = 0.4;
+  s.stokes = true;
+  s.inlet_pressure = 20;
+  s.slip_side_walls = false; // no-slip z walls: they carry shear
+  s.slip_end_walls = true;
+  CrossFlow flow(s);
+  const CrossFlowResult res = flow.solve();
+  ASSERT_TRUE(res.converged) << res.message;
+  double beads = 0, beads_surface = 0;
+  for (const CrossFlowForce& f : res.bead_force)
+    beads += f.total[1], beads_surface += f.pressure[1] + f.viscous[1];
+  const double load = s.inlet_pressure * res.inlet_area;
+  const double exact_area = (g.x_hi - g.x_lo) * (g.z_hi - g.z_lo);
+  const double balance = (beads + res.wall_reaction[1]) / load;
+  const double balance_surface = (beads_surface + res.wall_force[1]) / load;
+  std::printf("cells %u dofs %u, %.2f s; inlet area / exact %.6f; beads %.4e N (surface %.4e), "
+              "walls %.4e N (surface %.4e); balance reaction %.6f surface %.5f; middle bead "
+              "F_y %.4e N\n",
+              res.n_cells, res.n_dofs, res.wall_seconds, res.inlet_area / exact_area, beads,
+              beads_surface, res.wall_reaction[1], res.wall_force[1], balance, balance_surface,
+              res.bead_force[1].total[1]);
+  // the inlet is a plane with protected edges: its area is exact up to rounding
+  EXPECT_NEAR(res.inlet_area / exact_area, 1.0, 1e-9);
+  // consistent reactions: exact discrete balance, up to the FGMRES tolerance (1e-9 relative)
+  EXPECT_NEAR(balance, 1.0, 1e-5);
+  // surface integrals: the traction of P2-P1 is first order on the faces; 5 % at this mesh
+  // (measured 2-4 % below; docs/chain.md §7b)
+  EXPECT_NEAR(balance_surface, 1.0, 0.05);
+  // the walls carry a share, and the flow is symmetric: F_x, F_z of the beads cancel
+  EXPECT_GT(res.wall_reaction[1], 0.0);
+  EXPECT_NEAR(res.bead_force[0].total[1] / res.bead_force[2].total[1], 1.0, 0.02);
+}
