@@ -52,6 +52,24 @@ TEST(ChainParameters, AirFlowScene) {
   EXPECT_THROW(parse({"Air load/Flow/cells per half circle=30"}), InputError);
 }
 
+TEST(ChainParameters, CrossFlowScene) {
+  const ChainParameters p = parse({"Air load/model=cross flow"});
+  EXPECT_EQ(p.air_load, AirLoadModel::cross_flow);
+  const CrossFlowGeometry& g = p.cross_flow.geometry;
+  ASSERT_EQ(g.centres.size(), 11u);
+  EXPECT_NEAR(g.centres[1][0] - g.centres[0][0], 330e-6 - 6.6e-8, 1e-15);
+  EXPECT_DOUBLE_EQ(g.y_lo, -2 * 330e-6);
+  EXPECT_DOUBLE_EQ(g.z_hi, 330e-6);
+  EXPECT_DOUBLE_EQ(p.cross_flow.inlet_pressure, 20);
+  EXPECT_FALSE(p.cross_flow.stokes);
+  EXPECT_TRUE(p.cross_flow.slip_side_walls);
+  EXPECT_THROW(parse({"Air load/model=cross flow", "Air load/Cross flow/neck radius=0.01"}),
+               InputError);
+  EXPECT_THROW(parse({"Air load/Cross flow/far cell size=0.1"}), InputError);
+  EXPECT_THROW(parse({"Air load/Cross flow/side walls=periodic"}), InputError);
+  EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=cross flow"}), InputError);
+}
+
 TEST(ChainParameters, ThreeDimensionalScene) {
   const ChainParameters p = parse({"Prestress/model=3d", "Friction/law=coulomb"});
   EXPECT_EQ(p.prestress, PrestressModel::three_d);
