@@ -51,6 +51,8 @@ PeriodicArrayResult periodic_array_drag(const PeriodicArrayCase& c) {
   fs.body_force = {f, 0, 0};
   fs.tolerance = 1e-8;
   fs.wall_pressure = c.wall_pressure;
+  fs.wall_pressure_order = c.wall_pressure_order;
+  fs.pressure_level = c.pressure_level;
   fs.solver = c.solver;
   PeriodicArrayResult r;
   r.nodes = cloud.size();

@@ -23,6 +23,7 @@ struct PeriodicArrayCase {
   double relaxation = 0.7;          // Picard under-relaxation of the steady Navier-Stokes solves
   int max_iterations = 60;          // Picard iterations per steady solve
   int refactorization_interval = 1; // LU reuse in the Picard iterations (FlowSettings)
+  int newton_after = -1;            // FlowSettings::newton_after
   double pseudo_cfl = 0; // > 0: BDF2 pseudo-time marching to the steady state (ReynoldsTarget)
   int max_steps = 400;
   unsigned seed = 1;
@@ -32,6 +33,8 @@ struct PeriodicArrayCase {
   int surface_layers = 1;
   double boundary_stencil_factor = 3;
   WallPressure wall_pressure = WallPressure::extrapolation;
+  int wall_pressure_order = 0; // FlowSettings::wall_pressure_order (0: the stencil order)
+  PressureLevel pressure_level = PressureLevel::pinned_node;
   LinearSolver solver = LinearSolver::direct;
 };
 

@@ -43,6 +43,7 @@ ReynoldsReached solve_at_reynolds(VmsFlow<3>& flow, const ReynoldsTarget& target
       next.relaxation = target.relaxation;
       next.max_iterations = target.max_iterations;
       next.refactorization_interval = target.refactorization_interval;
+      next.newton_after = target.newton_after;
       flow.set_settings(next);
     }
     if (solve > 0 && target.pseudo_cfl > 0) {

@@ -24,6 +24,7 @@ struct ReynoldsTarget {
   double relaxation = 0.7;          // Picard under-relaxation
   int max_iterations = 60;          // Picard iterations per solve
   int refactorization_interval = 1; // FlowSettings::refactorization_interval
+  int newton_after = -1;            // FlowSettings::newton_after
   // > 0: each Navier-Stokes solve marches BDF2 in pseudo-time with dt = pseudo_cfl h / U to the
   // steady state (max |u^{n+1} - u^n| < steady_tolerance max |u|, at most max_steps steps)
   // instead of the steady Picard iterations
@@ -42,6 +43,7 @@ template <class Case> ReynoldsTarget reynolds_target(const Case& c, double lengt
   t.relaxation = c.relaxation;
   t.max_iterations = c.max_iterations;
   t.refactorization_interval = c.refactorization_interval;
+  t.newton_after = c.newton_after;
   t.pseudo_cfl = c.pseudo_cfl;
   t.max_steps = c.max_steps;
   return t;

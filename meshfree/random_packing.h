@@ -34,6 +34,7 @@ struct RandomPackingCase {
   double relaxation = 0.7;
   int max_iterations = 60;
   int refactorization_interval = 1; // LU reuse in the Picard iterations (FlowSettings)
+  int newton_after = -1;            // FlowSettings::newton_after
   double pseudo_cfl = 0; // > 0: BDF2 pseudo-time marching to the steady state (ReynoldsTarget)
   int max_steps = 400;
   // near-surface treatment as in the periodic array (docs/meshfree.md §4)

@@ -123,7 +123,8 @@ void VmsFlow<dim>::update_fine_scale(const std::array<Eigen::VectorXd, dim>& his
 
 template <int dim>
 void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, double beta0,
-                            Eigen::SparseMatrix<double>& a_mat, Eigen::VectorXd& b) const {
+                            Eigen::SparseMatrix<double>& a_mat, Eigen::VectorXd& b,
+                            bool newton) const {
   const auto& s = settings_;
   const double rho = s.density, mu = s.viscosity;
   const double inv_dt = s.dt > 0 ? 1.0 / s.dt : 0.0;
@@ -154,6 +155,16 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
         for (It it(ops_.gradient[c], i); it; ++it)
           t.emplace_back(row, var(it.col(), dim), it.value());
         b[row] = s.body_force[c] + rho * inv_dt * history[c][i];
+        if (convect && newton) {
+          // N(u) = rho (a.grad) u, a = u + u' (u' frozen), linearized at u_k:
+          // N(u) ~ rho (a_k.grad) u + rho (u.grad) u_k - rho (u_k.grad) u_k
+          for (int d = 0; d < dim; ++d) {
+            double g = 0; // d u_k,c / d x_d at node i
+            for (It it(ops_.gradient[d], i); it; ++it) g += it.value() * u[c][it.col()];
+            t.emplace_back(row, var(i, d), rho * g);
+            b[row] += rho * u[d][i] * g;
+          }
+        }
       }
       if (i == pinned_) { // pinned pressure
         t.emplace_back(prow, prow, 1.0);
@@ -249,7 +260,8 @@ template <int dim> int VmsFlow<dim>::advance() {
       x[i * nf + dim] = p[i];
     }
     // defect correction with the last LU: x += LU^-1 (b - A(x) x), A(x) the current Oseen matrix
-    const bool reuse = !linear && it > 0 && s.solver == LinearSolver::direct &&
+    const bool newton = !linear && s.newton_after >= 0 && it >= s.newton_after;
+    const bool reuse = !newton && !linear && it > 0 && s.solver == LinearSolver::direct &&
                        s.refactorization_interval > 1 && it % s.refactorization_interval != 0;
     if (reuse) {
       Eigen::SparseMatrix<double> current;
@@ -258,7 +270,7 @@ template <int dim> int VmsFlow<dim>::advance() {
       x += lu.solve(defect);
     } else if (!linear || (it == 0 && !lu_valid)) {
       // tau of a Stokes run does not change: the matrix is factorized once (and kept)
-      assemble(history, beta0, a_mat, b);
+      assemble(history, beta0, a_mat, b, newton);
       if (s.solver == LinearSolver::direct) {
         if (it == 0) lu.analyzePattern(a_mat);
         lu.factorize(a_mat);

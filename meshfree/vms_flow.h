@@ -88,6 +88,10 @@ struct FlowSettings {
   // x1.6 per BDF2 step); order 1 (linear) removes it (docs/meshfree.md §7b)
   int wall_pressure_order = 0;
   PressureLevel pressure_level = PressureLevel::pinned_node;
+  // steady Navier-Stokes: Picard iterations before Newton's (-1: Picard only). Newton adds the
+  // derivative of the advection, rho (du.grad) u_k, with u' and tau frozen at the iterate
+  // (docs/meshfree.md §5b: 6 iterations instead of 20 at Re 5, and converged at Re 10.7)
+  int newton_after = -1;
 };
 
 template <int dim> class VmsFlow {
@@ -126,7 +130,7 @@ private:
   Point<dim> boundary_velocity(int node) const;
   void update_fine_scale(const std::array<Eigen::VectorXd, dim>& history, double beta0);
   void assemble(const std::array<Eigen::VectorXd, dim>& history, double beta0,
-                Eigen::SparseMatrix<double>& a, Eigen::VectorXd& b) const;
+                Eigen::SparseMatrix<double>& a, Eigen::VectorXd& b, bool newton = false) const;
 
   const NodeCloud<dim>& cloud_;
   const DifferentialOperators<dim>& ops_;

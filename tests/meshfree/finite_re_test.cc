@@ -74,6 +74,39 @@ TEST(FiniteReynolds, SphereArrayDragRisesWithReynoldsNumberAndConservesMomentum)
   EXPECT_LT(k[3] / k0 - 1, 0.5 * (sn - 1));
 }
 
+TEST(FiniteReynolds, NewtonReachesThePicardSolutionFasterAndGoesFurther) {
+  // Newton (FlowSettings::newton_after = 0, no under-relaxation) solves the same discrete
+  // equations as Picard: the same K to the iteration tolerance (1e-8 relative change; 1e-4 allows
+  // for the different last iterates), in fewer iterations (measured 6 against 20 at Re 4.8)
+  auto newton_at = [](double re) {
+    PeriodicArrayCase pc;
+    pc.solid_fraction = 0.343;
+    pc.nodes_per_diameter = 8;
+    pc.reynolds = re;
+    pc.density_updates = 0;
+    pc.relaxation = 1;
+    pc.newton_after = 0;
+    return periodic_array_drag(pc);
+  };
+  const auto picard = array_at(5.0), newton = newton_at(5.0);
+  std::printf("Re %.3f: Picard K %.5f (%d iterations), Newton K %.5f (%d iterations)\n",
+              picard.reynolds, picard.drag_factor, picard.picard_iterations, newton.drag_factor,
+              newton.picard_iterations);
+  EXPECT_NEAR(newton.drag_factor / picard.drag_factor, 1.0, 1e-4);
+  EXPECT_LT(newton.picard_iterations, picard.picard_iterations);
+  // Re 12 aimed at from the Stokes flow: Picard does not converge in 60 iterations (§5b); Newton
+  // reaches Re ~ 10.7 (measured 11 iterations), conserving momentum as at lower Re (3 %, above)
+  const auto far = newton_at(12.0);
+  std::printf("Newton, Re %.3f: K %.4f (%d iterations), balance %.4f\n", far.reynolds,
+              far.drag_factor, far.picard_iterations, far.force_balance_error);
+  airgrain::testing::report_measured("meshfree sphere-array momentum balance, Newton Re~10.7",
+                                     far.force_balance_error, 0, 0.03,
+                                     "conservation: traction = f V_air");
+  EXPECT_LT(far.force_balance_error, 0.03);
+  EXPECT_GT(far.reynolds, 10.0);
+  EXPECT_GT(far.drag_factor, newton.drag_factor); // inertia raises the drag further
+}
+
 TEST(RandomPacking, GeneratorIsReproducibleAndFreeOfOverlaps) {
   double edge = 0, edge2 = 0;
   const auto a = random_packing(16, 0.35, 1.0, 7, 0.05, edge);
