@@ -100,9 +100,10 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "falls back to the direct solve when it does not converge");
   prm.leave_subsection();
   prm.enter_subsection("Cross flow");
-  prm.declare_entry("equations", "navier-stokes", Patterns::Selection("stokes|navier-stokes"),
+  prm.declare_entry("equations", "stokes", Patterns::Selection("stokes|navier-stokes"),
                     "stokes: Re = 0; navier-stokes: the convective term by Picard iteration (air "
-                    "density and viscosity: Air load/Flow)");
+                    "density and viscosity: Air load/Flow); converges only up to about 1 Pa on "
+                    "the default mesh (docs/chain.md §7b)");
   prm.declare_entry(
       "inlet length", "2", Patterns::Double(0.6, 100),
       "Distance from the chain axis to the inlet plane y = -L_in, in diameters sigma");
@@ -334,6 +335,22 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
       reject_parameter(file, "Air load/Cross flow/neck radius", text(g.neck_radius / r),
                        "above the overlap's contact radius " + text(a_overlap / r) +
                            " (in bead radii)");
+    if (air_load == AirLoadModel::cross_flow) {
+      // bead i is boundary id i of the mesh; the channel's ids start at cross_flow_inlet
+      if (dynamics.n_beads >= int(cross_flow_inlet))
+        reject_parameter(file, "Chain/number of beads", text(dynamics.n_beads),
+                         "at most " + text(int(cross_flow_inlet) - 1) + " with the cross flow");
+      // the mesher needs a gap of one bead cell between a bead and the channel's boundary
+      const double least = (r + g.bead_size) / sigma; // in diameters
+      for (const char* entry : {"inlet length", "outlet length", "half width"})
+        if (!(prm.get_double(entry) > least))
+          reject_parameter(
+              file, std::string("Air load/Cross flow/") + entry, text(prm.get_double(entry)),
+              "above " + text(least) + " diameters (a bead radius plus one bead cell size)");
+      if (!(end_gap > g.bead_size))
+        reject_parameter(file, "Air load/Cross flow/end gap", text(end_gap / sigma),
+                         "above the bead cell size, " + text(g.bead_size / sigma) + " diameters");
+    }
   }
   prm.leave_subsection();
   prm.leave_subsection();

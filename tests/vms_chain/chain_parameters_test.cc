@@ -61,7 +61,13 @@ TEST(ChainParameters, CrossFlowScene) {
   EXPECT_DOUBLE_EQ(g.y_lo, -2 * 330e-6);
   EXPECT_DOUBLE_EQ(g.z_hi, 330e-6);
   EXPECT_DOUBLE_EQ(p.cross_flow.inlet_pressure, 20);
-  EXPECT_FALSE(p.cross_flow.stokes);
+  EXPECT_TRUE(p.cross_flow.stokes); // Navier-Stokes converges only up to ~1 Pa (docs/chain.md)
+  // geometries the mesher cannot make are bad input (exit 2), not a failed run
+  EXPECT_THROW(parse({"Air load/model=cross flow", "Air load/Cross flow/half width=0.6"}),
+               InputError);
+  EXPECT_THROW(parse({"Air load/model=cross flow", "Air load/Cross flow/end gap=0.12"}),
+               InputError);
+  EXPECT_THROW(parse({"Air load/model=cross flow", "Chain/number of beads=250"}), InputError);
   EXPECT_TRUE(p.cross_flow.slip_side_walls);
   EXPECT_THROW(parse({"Air load/model=cross flow", "Air load/Cross flow/neck radius=0.01"}),
                InputError);
