@@ -75,15 +75,15 @@ TEST(DenseBed, TauTimeStepFloorRemovesTheSlowModeAtSmallSteps) {
               window, steps, dt, classic, floor, floored);
   airgrain::testing::report_measured(
       "meshfree dense bed, dt 2.3e-6 s, classic tau: perturbation growth over 20 steps", classic,
-      1.1, 0.1, "the slow mode of the fading stabilization (|mu| 1.02-1.05 per step by Arnoldi)");
+      1.05, 0.1, "the slow mode of the fading stabilization (|mu| 1.02-1.05 per step by Arnoldi)");
   airgrain::testing::report_measured(
       "meshfree dense bed, dt 2.3e-6 s, tau floor 0.0375 h^2/nu: growth over 20 steps", floored,
-      0.9, 0.1, "decaying (largest |mu| 0.9974 per step by Arnoldi)");
+      0.87, 0.1, "decaying (largest |mu| 0.9974 per step by Arnoldi)");
   // The classic tau: the perturbation grows. 1 is the limit (a stable step map shrinks it); the
   // window starts after 30 steps so that the fast decaying part of the random start is gone, but
   // slow decaying modes are still in it and pull the measured growth below the mode's own
-  // 1.02^20 ~ 1.5 (measured ~1.15)
+  // 1.02^20 ~ 1.5 (measured 1.050)
   EXPECT_GT(classic, 1.0);
-  // with the floor every mode decays: the perturbation shrinks over the window (measured ~0.88)
+  // with the floor every mode decays: the perturbation shrinks over the window (measured 0.868)
   EXPECT_LT(floored, 1.0);
 }
