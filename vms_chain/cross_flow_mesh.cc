@@ -223,8 +223,10 @@ CrossFlowMeshInfo make_cross_flow_mesh(const CrossFlowGeometry& g,
         c3t3.set_index(v, patch);
       }
     }
+  // exudation without a time limit (0): a time limit would make the mesh, and so every figure,
+  // depend on the machine's load
   CGAL::refine_mesh_3(c3t3, domain, criteria, params::no_reset_c3t3(), params::no_perturb(),
-                      params::exude(params::time_limit = 30, params::sliver_bound = 10));
+                      params::exude(params::time_limit = 0, params::sliver_bound = 10));
 
   // deal.II triangulation: the vertices used by the cells of the complex, positively oriented
   // tetrahedra (det[v1 - v0, v2 - v0, v3 - v0] > 0, deal.II's reference tetrahedron).
