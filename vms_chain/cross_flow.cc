@@ -226,8 +226,9 @@ struct CrossFlow::Impl {
     BlockVec x(partition, MPI_COMM_WORLD);
     if (w) x = *w;
     constraints.set_zero(x);
-    // Nonlinear steps: an inexact Newton/Picard solve to 100 x the final tolerance is enough (the
-    // iteration itself removes the rest); the Stokes and the last steps use linear_tolerance.
+    // Every nonlinear (Picard/Newton) step is an inexact solve to max(linear_tolerance,
+    // nonlinear_linear_tolerance): the iteration itself removes the rest; the Stokes solve uses
+    // linear_tolerance.
     const double tol =
         w ? std::max(s.linear_tolerance, s.nonlinear_linear_tolerance) : s.linear_tolerance;
     SolverControl control(s.max_linear_iterations, tol * rhs.l2_norm());
