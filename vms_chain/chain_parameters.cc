@@ -102,8 +102,28 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.enter_subsection("Cross flow");
   prm.declare_entry("equations", "stokes", Patterns::Selection("stokes|navier-stokes"),
                     "stokes: Re = 0; navier-stokes: the convective term by Picard iteration (air "
-                    "density and viscosity: Air load/Flow); converges only up to about 1 Pa on "
-                    "the default mesh (docs/chain.md §7b)");
+                    "density and viscosity: Air load/Flow); the steady solve converges only up to "
+                    "about 1 Pa on the default mesh, the time-dependent one (time scheme = bdf2) "
+                    "reaches 20 Pa (docs/chain.md §7b)");
+  prm.declare_entry("time scheme", "steady", Patterns::Selection("steady|bdf2"),
+                    "steady: one steady solve (continuation, Picard, Newton); bdf2: the "
+                    "time-dependent flow from the initial state to the end time (BDF2, the "
+                    "advection extrapolated, SUPG), the bead forces averaged over the last part "
+                    "of it (average from)");
+  prm.declare_entry("time step", "2e-6", Patterns::Double(1e-12),
+                    "dt of the time-dependent solve [s] (implicit: no stability limit, the "
+                    "Courant number max |u| dt / h_K is reported)");
+  prm.declare_entry("end time", "1e-3", Patterns::Double(1e-12),
+                    "Air time simulated by the time-dependent solve [s]");
+  prm.declare_entry("average from", "0.5", Patterns::Double(0, 1),
+                    "The bead forces that load the chain are the mean over the steps with "
+                    "t >= average from x end time");
+  prm.declare_entry("stabilization", "supg", Patterns::Selection("supg|none"),
+                    "Time-dependent Navier-Stokes: the residual-based streamline-upwind "
+                    "Petrov-Galerkin term (vms_chain/cross_flow.h) or the plain Galerkin form");
+  prm.declare_entry("initial state", "rest", Patterns::Selection("rest|stokes"),
+                    "Time-dependent solve: the air at rest with the pressure difference switched "
+                    "on at t = 0, or the Stokes flow of the full load");
   prm.declare_entry(
       "inlet length", "2", Patterns::Double(0.6, 100),
       "Distance from the chain axis to the inlet plane y = -L_in, in diameters sigma");
@@ -330,6 +350,17 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     c.picard_tolerance = prm.get_double("picard tolerance");
     c.continuation_steps = unsigned(prm.get_integer("continuation steps"));
     c.continuation_ratio = prm.get_double("continuation ratio");
+    c.time_scheme =
+        prm.get("time scheme") == "bdf2" ? CrossFlowTimeScheme::bdf2 : CrossFlowTimeScheme::steady;
+    c.time_step = prm.get_double("time step");
+    c.end_time = prm.get_double("end time");
+    c.average_from = prm.get_double("average from");
+    c.supg = prm.get("stabilization") == "supg";
+    c.start_from_stokes = prm.get("initial state") == "stokes";
+    if (air_load == AirLoadModel::cross_flow && c.time_scheme == CrossFlowTimeScheme::bdf2 &&
+        !(c.time_step <= c.end_time))
+      reject_parameter(file, "Air load/Cross flow/time step", text(c.time_step),
+                       "at most the end time " + text(c.end_time) + " s");
     const double a_overlap = std::sqrt(r * r - 0.25 * spacing * spacing);
     if (air_load == AirLoadModel::cross_flow && dynamics.n_beads > 1 && g.neck_radius <= a_overlap)
       reject_parameter(file, "Air load/Cross flow/neck radius", text(g.neck_radius / r),

@@ -334,6 +334,7 @@ int ChainRun::run_chain_study() {
       auto sc = timers_.scope(t_out);
       flow.write_vtu(dir_->file("cross_flow.vtu"));
       write_cross_flow_pictures(flow, cs.geometry, dir_->file(""));
+      write_cross_flow_history(fr, dir_->file(""));
       SeriesCsv csv(dir_->file("bead_air_force.csv"),
                     {"bead", "x [m]", "F_x [N]", "F_y [N]", "F_z [N]", "F_y pressure part [N]",
                      "F_y viscous part [N]", "prescribed dp pi R^2 [N]", "F_y / prescribed"});
@@ -357,9 +358,23 @@ int ChainRun::run_chain_study() {
     figure("prescribed_bead_force_N", f_prescribed);
     figure("cross_flow_mean_bead_force_over_prescribed", total[1] / n / f_prescribed);
     figure("cross_flow_wall_force_y_N", fr.wall_reaction[1]);
-    // y momentum balance of the channel: dp A = beads + walls + net momentum outflow
-    figure("cross_flow_force_balance", (total[1] + fr.wall_reaction[1] + fr.convective_flux) /
-                                           (p_.dynamics.pressure_difference * fr.inlet_area));
+    // y momentum balance of the channel: dp A = beads + walls + net momentum outflow (+ the air's
+    // rate of change of momentum, time-dependent: of the last step)
+    if (fr.history.empty()) {
+      figure("cross_flow_force_balance", (total[1] + fr.wall_reaction[1] + fr.convective_flux) /
+                                             (p_.dynamics.pressure_difference * fr.inlet_area));
+    } else {
+      const CrossFlowSample& last = fr.history.back();
+      figure("cross_flow_force_balance",
+             (last.bead_force_y + last.wall_force_y + last.convective_flux + last.inertia_y) /
+                 (p_.dynamics.pressure_difference * fr.inlet_area));
+      figure("cross_flow_time_steps", fr.time_steps);
+      figure("cross_flow_averaged_steps", fr.averaged_steps);
+      figure("cross_flow_max_courant", fr.max_courant);
+      figure("cross_flow_end_time_s", last.time);
+      figure("cross_flow_last_step_bead_force_y_N", last.bead_force_y);
+      figure("cross_flow_last_step_inertia_y_N", last.inertia_y);
+    }
     figure("cross_flow_rate_m3_per_s", fr.flow_rate);
     figure("cross_flow_mean_velocity_m_per_s", fr.mean_outlet_velocity);
     figure("cross_flow_max_speed_m_per_s", fr.max_velocity);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -31,6 +32,7 @@
 #include <fstream>
 
 #include "analysis/plot.h"
+#include "core/series_csv.h"
 
 namespace airgrain::chain {
 
@@ -40,24 +42,50 @@ using BlockVec = TrilinosWrappers::MPI::BlockVector;
 namespace {
 
 // The block upper-triangular preconditioner P^-1 of the saddle-point system
-// [[A, B^T], [B, 0]]: y_p = S^-1 x_p with S = -B A^-1 B^T ≈ -M_p / mu, then
-// y_u = A^-1 (x_u - B^T y_p), A^-1 one AMG V-cycle, M_p^-1 one ILU application (both fixed linear
-// operators, so FGMRES sees a constant preconditioner).
+// [[A, B^T], [B, 0]]: y_p = S^-1 x_p with S = -B A^-1 B^T ≈ -M_p / mu (steady) or, for the
+// time-dependent system, S^-1 ≈ -(mu M_p^-1 + rho alpha L_p^-1) (Cahouet & Chabard 1988), then
+// y_u = A^-1 (x_u - B^T y_p), A^-1 one AMG V-cycle, M_p^-1 one ILU application, L_p^-1 one AMG
+// V-cycle (all fixed linear operators, so FGMRES sees a constant preconditioner).
 struct BlockPreconditioner {
   const TrilinosWrappers::SparseMatrix* bt;
   const TrilinosWrappers::PreconditionAMG* a_inv;
   const TrilinosWrappers::PreconditionILU* mp_inv;
   double mu;
-  mutable TrilinosWrappers::MPI::Vector tmp;
+  const TrilinosWrappers::PreconditionAMG* lp_inv = nullptr; // time-dependent only
+  double rho_alpha = 0;                                      // rho alpha [kg/(m^3 s)]
+  mutable TrilinosWrappers::MPI::Vector tmp, tmp_p;
   void vmult(BlockVec& dst, const BlockVec& src) const {
     mp_inv->vmult(dst.block(1), src.block(1));
     dst.block(1) *= -mu;
+    if (lp_inv) {
+      tmp_p.reinit(src.block(1), true);
+      lp_inv->vmult(tmp_p, src.block(1));
+      dst.block(1).add(-rho_alpha, tmp_p);
+    }
     tmp.reinit(src.block(0), true);
     bt->vmult(tmp, dst.block(1));
     tmp.sadd(-1.0, 1.0, src.block(0));
     a_inv->vmult(dst.block(0), tmp);
   }
 };
+
+// What one linear system is linearized about: the advecting velocity w (nullptr: Stokes), Newton
+// terms, the load factor and, for a time step, the BDF coefficient alpha [1/s] with the history
+// h [m/s^2] (du/dt ≈ alpha u - h) and the SUPG switch.
+struct Linearization {
+  const BlockVec* w = nullptr;
+  bool newton = false;
+  double load = 1;
+  double alpha = 0;
+  const BlockVec* history = nullptr;
+  double time_step = 0;
+  bool supg = false;
+};
+
+// Eq. of the header: h_K = (6|K|/pi)^(1/3) / degree, the P2 velocity's length scale.
+double cell_length(double volume) {
+  return 0.5 * std::cbrt(6 * volume / M_PI);
+}
 
 } // namespace
 
@@ -68,7 +96,18 @@ struct CrossFlow::Impl {
   MappingFE<3> mapping{FE_SimplexP<3>(1)};
   DoFHandler<3> dof{tria};
   AffineConstraints<double> constraints;
-  TrilinosWrappers::BlockSparseMatrix matrix, mass;
+  TrilinosWrappers::BlockSparseMatrix matrix, mass, laplace; // laplace: L_p (bdf2)
+  AffineConstraints<double> pressure_constraints;     // p = 0 on the traction boundaries (L_p)
+  TrilinosWrappers::PreconditionAMG laplace_amg, amg; // L_p; the velocity block
+  TrilinosWrappers::PreconditionILU mass_ilu;
+  bool mass_ready = false, amg_built = false;
+  unsigned amg_age = 0, amg_base_iterations = 0, last_iterations = 0;
+  static constexpr unsigned amg_reuse_steps = 20;
+  Linearization current;       // of the last solve (for the reactions)
+  BlockVec advection, history; // w and h of the current time step
+  double last_courant = 0;
+  std::vector<int> dof_owner; // find_dof_owners()
+  double amg_alpha = 0;       // the BDF coefficient of the matrix the AMG was built from
   BlockVec solution, rhs;
   std::vector<IndexSet> partition;
   CrossFlowResult result;
@@ -131,6 +170,21 @@ struct CrossFlow::Impl {
         coupling[i][j] = (i == 3 && j == 3) ? DoFTools::always : DoFTools::none;
     DoFTools::make_sparsity_pattern(dof, coupling, msp, constraints, false);
     mass.reinit(msp);
+    if (s.time_scheme == CrossFlowTimeScheme::bdf2) {
+      ComponentMask pm(4, false);
+      pm.set(3, true);
+      pressure_constraints.clear();
+      const std::vector<types::boundary_id> traction =
+          s.drive == CrossFlowDrive::uniform_stream
+              ? std::vector<types::boundary_id>{cross_flow_outlet}
+              : std::vector<types::boundary_id>{cross_flow_inlet, cross_flow_outlet};
+      for (const auto i :
+           DoFTools::extract_boundary_dofs(dof, pm, {traction.begin(), traction.end()}))
+        pressure_constraints.add_line(i);
+      pressure_constraints.close();
+      laplace.reinit(msp);
+      assemble_pressure_laplacian();
+    }
     solution.reinit(partition, MPI_COMM_WORLD);
     rhs.reinit(partition, MPI_COMM_WORLD);
     result.n_cells = tria.n_active_cells();
@@ -138,45 +192,87 @@ struct CrossFlow::Impl {
     result.mesh_seconds = mesh.mesh_seconds;
   }
 
-  // The cell matrix and right-hand side of the Oseen system with advection velocity w (previous
-  // iterate at the quadrature points; zero for Stokes); pressure mass matrix in `mp`.
+  // The cell matrix and right-hand side of the Oseen system linearized as `lin` says (advection
+  // velocity w at the quadrature points, zero for Stokes; the time-step terms and SUPG); pressure
+  // mass matrix in `mp`.
   void cell_system(const typename DoFHandler<3>::active_cell_iterator& cell, FEValues<3>& fv,
-                   FEFaceValues<3>& ffv, const BlockVec* w, FullMatrix<double>& k,
-                   Vector<double>& f, FullMatrix<double>* mp, bool newton = false,
-                   double load = 1) const {
+                   FEFaceValues<3>& ffv, const Linearization& lin, FullMatrix<double>& k,
+                   Vector<double>& f, FullMatrix<double>* mp) const {
     const unsigned nd = fe.n_dofs_per_cell(), nq = fv.n_quadrature_points;
+    const BlockVec* w = lin.w;
+    const bool newton = lin.newton, unsteady = lin.history != nullptr;
     fv.reinit(cell);
     k = 0, f = 0;
     if (mp) *mp = 0;
-    std::vector<Tensor<1, 3>> wq(nq), phi(nd);
+    // Every shape function of the Taylor–Hood system is primitive: velocity dof i is phi_i e_c(i)
+    // (scalar phi_i, gradient g_i), pressure dof i is the scalar psi_i. The forms in components:
+    //   2 mu eps(phi_j e_d):eps(phi_i e_c) = mu (g_i·g_j delta_cd + g_i[d] g_j[c]),
+    //   div(phi_j e_d) = g_j[d],  (w·∇)(phi_j e_d)·(phi_i e_c) = delta_cd (w·g_j) phi_i,
+    //   ((phi_j e_d)·∇)w·(phi_i e_c) = (∇w)[c][d] phi_j phi_i.
+    std::vector<Tensor<1, 3>> wq(nq), hq(nq), g(nd);
     std::vector<Tensor<2, 3>> gwq(nq);
-    std::vector<SymmetricTensor<2, 3>> eps(nd);
-    std::vector<Tensor<2, 3>> grad(nd);
-    std::vector<double> div(nd), q(nd);
+    std::vector<double> v(nd), wg(nd);
     if (w) fv[vel].get_function_values(*w, wq);
     if (w && newton) fv[vel].get_function_gradients(*w, gwq);
-    const double mu = s.viscosity, rho = s.density;
+    if (unsteady) fv[vel].get_function_values(*lin.history, hq);
+    const double mu = s.viscosity, rho = s.density, alpha = lin.alpha;
+    const bool supg = lin.supg && w && unsteady;
+    const double hk = cell_length(cell->measure()), nu = mu / rho;
+    std::vector<unsigned> comp(nd);
+    for (unsigned i = 0; i < nd; ++i) comp[i] = fe.system_to_component_index(i).first;
     for (unsigned iq = 0; iq < nq; ++iq) {
       for (unsigned i = 0; i < nd; ++i) {
-        phi[i] = fv[vel].value(i, iq);
-        grad[i] = fv[vel].gradient(i, iq);
-        eps[i] = fv[vel].symmetric_gradient(i, iq);
-        div[i] = fv[vel].divergence(i, iq);
-        q[i] = fv[pre].value(i, iq);
+        v[i] = fv.shape_value_component(i, iq, comp[i]);
+        g[i] = fv.shape_grad_component(i, iq, comp[i]);
+        wg[i] = w ? wq[iq] * g[i] : 0.0;
       }
       const double dx = fv.JxW(iq);
-      // Newton about w: rho [(w·∇)u + (u·∇)w] on the left, rho (w·∇)w on the right
-      if (w && newton)
-        for (unsigned i = 0; i < nd; ++i) f(i) += rho * ((gwq[iq] * wq[iq]) * phi[i]) * dx;
-      for (unsigned i = 0; i < nd; ++i)
-        for (unsigned j = 0; j < nd; ++j) {
-          double a = 2 * mu * (eps[j] * eps[i]) - q[j] * div[i] - q[i] * div[j];
-          if (w) a += rho * ((grad[j] * wq[iq]) * phi[i]);
-          if (w && newton) a += rho * ((gwq[iq] * phi[j]) * phi[i]);
-          k(i, j) += a * dx;
-          if (mp) (*mp)(i, j) += q[i] * q[j] * dx;
+      // SUPG (header): tau (w·∇v)·[rho (alpha u - h) + rho (w·∇)u + ∇p]
+      double tau = 0;
+      if (supg) {
+        const double wn = wq[iq].norm();
+        const double t_dt = 2 / lin.time_step, t_adv = 2 * wn / hk, t_vis = 4 * nu / (hk * hk);
+        tau = 1 / std::sqrt(t_dt * t_dt + t_adv * t_adv + 9 * t_vis * t_vis);
+      }
+      for (unsigned i = 0; i < nd; ++i) {
+        const unsigned c = comp[i];
+        if (c == 3) { // continuity row: -psi_i div u (and the pressure mass matrix)
+          for (unsigned j = 0; j < nd; ++j) {
+            const unsigned d = comp[j];
+            if (d < 3)
+              k(i, j) -= v[i] * g[j][d] * dx;
+            else if (mp)
+              (*mp)(i, j) += v[i] * v[j] * dx;
+          }
+          continue;
         }
+        // right-hand side: Newton rho (w·∇)w, the time step's rho h, SUPG's tau rho (w·∇v)·h
+        double fi = 0;
+        if (w && newton) fi += rho * (gwq[iq] * wq[iq])[c] * v[i];
+        if (unsteady) fi += rho * hq[iq][c] * (v[i] + tau * wg[i]);
+        f(i) += fi * dx;
+        for (unsigned j = 0; j < nd; ++j) {
+          const unsigned d = comp[j];
+          double a;
+          if (d == 3) {
+            a = -v[j] * g[i][c]; // -p div v
+            if (supg) a += tau * wg[i] * g[j][c];
+          } else {
+            a = mu * g[i][d] * g[j][c];
+            if (c == d) {
+              a += mu * (g[i] * g[j]);
+              double m = 0; // rho (alpha phi_j + (w·∇)phi_j), tested with phi_i and tau (w·∇)phi_i
+              if (unsteady) m += rho * alpha * v[j];
+              if (w) m += rho * wg[j];
+              a += m * (v[i] + (supg ? tau * wg[i] : 0.0));
+            }
+            if (w && newton) a += rho * gwq[iq][c][d] * v[j] * v[i];
+          }
+          k(i, j) += a * dx;
+        }
+      }
     }
+    const double load = lin.load;
     if (s.drive == CrossFlowDrive::pressure_drop && cell->at_boundary())
       for (const unsigned fi : cell->face_indices())
         if (cell->face(fi)->at_boundary() && cell->face(fi)->boundary_id() == cross_flow_inlet) {
@@ -187,8 +283,58 @@ struct CrossFlow::Impl {
         }
   }
 
-  unsigned assemble_and_solve(const BlockVec* w, bool newton = false, double load = 1) {
-    matrix = 0, mass = 0, rhs = 0;
+  // L_p: ∫ ∇q_i·∇q_j dV with p = 0 on the traction boundaries (the Cahouet–Chabard Schur part).
+  void assemble_pressure_laplacian() {
+    laplace = 0;
+    const QGaussSimplex<3> quad(2);
+    FEValues<3> fv(mapping, fe, quad, update_gradients | update_JxW_values);
+    const unsigned nd = fe.n_dofs_per_cell();
+    FullMatrix<double> lp(nd, nd);
+    std::vector<types::global_dof_index> idx(nd);
+    for (const auto& cell : dof.active_cell_iterators()) {
+      fv.reinit(cell);
+      lp = 0;
+      for (unsigned iq = 0; iq < quad.size(); ++iq)
+        for (unsigned i = 0; i < nd; ++i)
+          for (unsigned j = 0; j < nd; ++j)
+            lp(i, j) += fv[pre].gradient(i, iq) * fv[pre].gradient(j, iq) * fv.JxW(iq);
+      cell->get_dof_indices(idx);
+      pressure_constraints.distribute_local_to_global(lp, idx, laplace);
+    }
+    laplace.compress(VectorOperation::add);
+    TrilinosWrappers::PreconditionAMG::AdditionalData ad;
+    ad.elliptic = true;
+    ad.smoother_sweeps = 2;
+    laplace_amg.initialize(laplace.block(1, 1), ad);
+  }
+
+  void build_velocity_amg(const Linearization& lin) {
+    TrilinosWrappers::PreconditionAMG::AdditionalData ad;
+    std::vector<std::vector<bool>> modes;
+    ComponentMask u(4, false);
+    for (unsigned c = 0; c < 3; ++c) u.set(c, true);
+    DoFTools::extract_constant_modes(dof, u, modes);
+    ad.constant_modes = modes;
+    // advection-dominated time steps: ML's non-symmetric smoothed aggregation
+    ad.elliptic = !(lin.w && lin.history);
+    ad.higher_order_elements = true;
+    ad.smoother_sweeps = 2;
+    ad.aggregation_threshold = 0.02;
+    amg.initialize(matrix.block(0, 0), ad);
+    amg_built = true;
+    amg_alpha = lin.alpha;
+    amg_age = 0;
+    amg_base_iterations = 0; // set by the first solve with it
+    ++result.amg_builds;
+  }
+
+  unsigned assemble_and_solve(const Linearization& lin, const BlockVec* guess = nullptr) {
+    const BlockVec* w = lin.w;
+    current = lin;
+    // the pressure mass matrix and its ILU do not change: assembled with the first system
+    const bool with_mass = !mass_ready;
+    const auto t_start = std::chrono::steady_clock::now();
+    matrix = 0, rhs = 0;
     const QGaussSimplex<3> quad(3);
     const QGaussSimplex<2> fquad(3);
     FEValues<3> fv(mapping, fe, quad, update_values | update_gradients | update_JxW_values);
@@ -198,45 +344,81 @@ struct CrossFlow::Impl {
     Vector<double> f(nd);
     std::vector<types::global_dof_index> idx(nd);
     for (const auto& cell : dof.active_cell_iterators()) {
-      cell_system(cell, fv, ffv, w, k, f, &mp, newton, load);
+      cell_system(cell, fv, ffv, lin, k, f, with_mass ? &mp : nullptr);
       cell->get_dof_indices(idx);
       constraints.distribute_local_to_global(k, f, idx, matrix, rhs);
-      constraints.distribute_local_to_global(mp, idx, mass);
+      if (with_mass) constraints.distribute_local_to_global(mp, idx, mass);
     }
     matrix.compress(VectorOperation::add);
-    mass.compress(VectorOperation::add);
     rhs.compress(VectorOperation::add);
+    if (with_mass) {
+      mass.compress(VectorOperation::add);
+      mass_ilu.initialize(mass.block(1, 1));
+      mass_ready = true;
+    }
 
-    TrilinosWrappers::PreconditionAMG amg;
-    TrilinosWrappers::PreconditionAMG::AdditionalData ad;
-    std::vector<std::vector<bool>> modes;
-    ComponentMask u(4, false);
-    for (unsigned c = 0; c < 3; ++c) u.set(c, true);
-    DoFTools::extract_constant_modes(dof, u, modes);
-    ad.constant_modes = modes;
-    ad.elliptic = true;
-    ad.higher_order_elements = true;
-    ad.smoother_sweeps = 2;
-    ad.aggregation_threshold = 0.02;
-    amg.initialize(matrix.block(0, 0), ad);
-    TrilinosWrappers::PreconditionILU ilu;
-    ilu.initialize(mass.block(1, 1));
-    const BlockPreconditioner prec{&matrix.block(0, 1), &amg, &ilu, s.viscosity, {}};
+    // The AMG hierarchy of the velocity block: rebuilt for every steady solve; in a time-dependent
+    // solve kept while FGMRES needs at most 1.5 x (+5) the iterations of the step that built it,
+    // and at most amg_reuse_steps steps (the block changes with w only; a stale hierarchy is still
+    // a fixed linear operator, so FGMRES stays exact, only slower).
+    const bool reuse = lin.history && amg_built && amg_age < amg_reuse_steps &&
+                       lin.alpha == amg_alpha && last_iterations <= 1.5 * amg_base_iterations + 5;
+    const auto t_assembled = std::chrono::steady_clock::now();
+    if (!reuse) build_velocity_amg(lin);
+    ++amg_age;
+    const auto t_amg = std::chrono::steady_clock::now();
+    BlockPreconditioner prec{&matrix.block(0, 1), &amg, &mass_ilu, s.viscosity};
+    if (lin.history) prec.lp_inv = &laplace_amg, prec.rho_alpha = s.density * lin.alpha;
 
     BlockVec x(partition, MPI_COMM_WORLD);
-    if (w) x = *w;
+    if (guess)
+      x = *guess;
+    else if (w)
+      x = *w;
     constraints.set_zero(x);
-    // Every nonlinear (Picard/Newton) step is an inexact solve to max(linear_tolerance,
-    // nonlinear_linear_tolerance): the iteration itself removes the rest; the Stokes solve uses
-    // linear_tolerance.
-    const double tol =
-        w ? std::max(s.linear_tolerance, s.nonlinear_linear_tolerance) : s.linear_tolerance;
+    // Every nonlinear (Picard/Newton) step and every time step is solved to max(linear_tolerance,
+    // nonlinear_linear_tolerance): the iteration, or the time discretization error, is larger; the
+    // steady Stokes solve uses linear_tolerance.
+    const double tol = w || lin.history ? std::max(s.linear_tolerance, s.nonlinear_linear_tolerance)
+                                        : s.linear_tolerance;
     SolverControl control(s.max_linear_iterations, tol * rhs.l2_norm());
     SolverFGMRES<BlockVec> gmres(control, SolverFGMRES<BlockVec>::AdditionalData(150));
-    gmres.solve(matrix, x, rhs, prec); // throws SolverControl::NoConvergence
+    const BlockVec x0 = x;
+    try {
+      gmres.solve(matrix, x, rhs, prec); // throws SolverControl::NoConvergence
+    } catch (const SolverControl::NoConvergence&) {
+      if (!reuse) throw;
+      // the kept hierarchy was too stale: once more with a fresh one
+      build_velocity_amg(lin);
+      amg_age = 1;
+      x = x0;
+      gmres.solve(matrix, x, rhs, prec);
+    }
     constraints.distribute(x);
     solution = x;
-    return control.last_step();
+    const auto t_end = std::chrono::steady_clock::now();
+    const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+    result.assembly_seconds += sec(t_start, t_assembled);
+    result.amg_seconds += sec(t_assembled, t_amg);
+    result.krylov_seconds += sec(t_amg, t_end);
+    last_iterations = control.last_step();
+    if (amg_base_iterations == 0) amg_base_iterations = std::max(1u, last_iterations);
+    return last_iterations;
+  }
+
+  // Velocity dofs on the bead and wall surfaces: dof_owner[i] = the bead, -1 for the walls, -2
+  // for none (a dof on the edge between two beads' patches goes to the first; the sum over the
+  // beads is unaffected).
+  void find_dof_owners() {
+    dof_owner.assign(dof.n_dofs(), -2);
+    ComponentMask u(4, false);
+    for (unsigned c = 0; c < 3; ++c) u.set(c, true);
+    const auto mark = [&](const std::set<types::boundary_id>& ids, int owner) {
+      for (const auto i : DoFTools::extract_boundary_dofs(dof, u, ids))
+        if (dof_owner[i] == -2) dof_owner[i] = owner;
+    };
+    for (unsigned b = 0; b < n_beads(); ++b) mark({types::boundary_id(b)}, int(b));
+    mark({types::boundary_id(cross_flow_side_wall), types::boundary_id(cross_flow_end_wall)}, -1);
   }
 
   void forces() {
@@ -244,19 +426,7 @@ struct CrossFlow::Impl {
     result.bead_force.assign(nb, CrossFlowForce{});
     result.wall_force = {0, 0, 0};
     result.wall_reaction = {0, 0, 0};
-    // Velocity dofs on the bead and wall surfaces (a dof on the edge between two beads' patches
-    // goes to the first; the sum over the beads is unaffected).
-    std::map<types::global_dof_index, int> owner; // bead index, or -1 for the walls
-    ComponentMask u(4, false);
-    for (unsigned c = 0; c < 3; ++c) u.set(c, true);
-    for (unsigned b = 0; b < nb; ++b)
-      for (const auto i : DoFTools::extract_boundary_dofs(dof, u, {types::boundary_id(b)}))
-        owner.emplace(i, int(b));
-    for (const auto i : DoFTools::extract_boundary_dofs(
-             dof, u,
-             {types::boundary_id(cross_flow_side_wall), types::boundary_id(cross_flow_end_wall)}))
-      owner.emplace(i, -1);
-
+    if (dof_owner.empty()) find_dof_owners();
     const QGaussSimplex<3> quad(3);
     const QGaussSimplex<2> fquad(3);
     FEValues<3> fv(mapping, fe, quad,
@@ -268,35 +438,46 @@ struct CrossFlow::Impl {
     FullMatrix<double> k(nd, nd);
     Vector<double> f(nd), x(nd), r(nd);
     std::vector<types::global_dof_index> idx(nd);
-    std::vector<Tensor<1, 3>> uq(fquad.size()), uv(quad.size());
+    std::vector<Tensor<1, 3>> uq(fquad.size()), uv(quad.size()), wv(quad.size()), hv(quad.size());
     std::vector<Tensor<2, 3>> gv(quad.size());
     std::vector<SymmetricTensor<2, 3>> eq(fquad.size());
     std::vector<double> pq(fquad.size());
     result.max_velocity = 0, result.convective_flux = 0, result.flow_rate = 0,
-    result.inlet_area = 0;
+    result.inlet_area = 0, result.inertia = 0;
+    double courant = 0;
+    const Linearization& lin = current;
     for (const auto& cell : dof.active_cell_iterators()) {
       fv.reinit(cell);
       fv[vel].get_function_values(solution, uv);
       fv[vel].get_function_gradients(solution, gv);
+      if (lin.w) fv[vel].get_function_values(*lin.w, wv);
+      if (lin.history) fv[vel].get_function_values(*lin.history, hv);
+      double cell_max = 0;
       for (unsigned iq = 0; iq < quad.size(); ++iq) {
-        result.max_velocity = std::max(result.max_velocity, uv[iq].norm());
-        if (!s.stokes) result.convective_flux += s.density * (gv[iq] * uv[iq])[1] * fv.JxW(iq);
+        cell_max = std::max(cell_max, uv[iq].norm());
+        // the advection of the solved system: (w·∇)u (steady Newton: w = u at convergence)
+        if (lin.w) result.convective_flux += s.density * (gv[iq] * wv[iq])[1] * fv.JxW(iq);
+        if (lin.history)
+          result.inertia += s.density * (lin.alpha * uv[iq] - hv[iq])[1] * fv.JxW(iq);
       }
+      result.max_velocity = std::max(result.max_velocity, cell_max);
+      if (lin.history)
+        courant = std::max(courant, cell_max * lin.time_step / cell_length(cell->measure()));
       cell->get_dof_indices(idx);
       bool touches = false;
-      for (const auto i : idx) touches = touches || owner.count(i);
+      for (const auto i : idx) touches = touches || dof_owner[i] != -2;
       if (touches) {
         // consistent reaction: F = -R(u, p; e_k phi), R = K x - f (unconstrained cell system)
-        cell_system(cell, fv, ffv, s.stokes ? nullptr : &solution, k, f, nullptr);
+        cell_system(cell, fv, ffv, lin, k, f, nullptr);
         for (unsigned i = 0; i < nd; ++i) x(i) = solution(idx[i]);
         k.vmult(r, x);
         r -= f;
         for (unsigned i = 0; i < nd; ++i) {
-          const auto it = owner.find(idx[i]);
+          const int owner = dof_owner[idx[i]];
           const unsigned comp = fe.system_to_component_index(i).first;
-          if (it == owner.end() || comp > 2) continue;
-          if (it->second >= 0)
-            result.bead_force[it->second].total[comp] -= r(i);
+          if (owner == -2 || comp > 2) continue;
+          if (owner >= 0)
+            result.bead_force[owner].total[comp] -= r(i);
           else
             result.wall_reaction[comp] -= r(i);
         }
@@ -328,6 +509,8 @@ struct CrossFlow::Impl {
       }
     }
     result.mean_outlet_velocity = result.flow_rate / std::max(result.inlet_area, 1e-300);
+    result.max_courant = std::max(result.max_courant, courant);
+    last_courant = courant;
   }
 
   void solve() {
@@ -339,8 +522,14 @@ struct CrossFlow::Impl {
       // level a Picard step (robust far from the solution), then Newton steps until the relative
       // change of u is below the tolerance. Stokes: one linear solve.
       const unsigned levels = s.stokes ? 1 : std::max(1u, s.continuation_steps);
-      result.linear_iterations +=
-          assemble_and_solve(nullptr, false, std::pow(s.continuation_ratio, -double(levels - 1)));
+      if (s.time_scheme == CrossFlowTimeScheme::bdf2) {
+        march();
+        finish(t0);
+        return;
+      }
+      Linearization first;
+      first.load = std::pow(s.continuation_ratio, -double(levels - 1));
+      result.linear_iterations += assemble_and_solve(first);
       result.picard_iterations = 1;
       result.converged = s.stokes;
       for (unsigned lv = 0; lv < levels && !s.stokes; ++lv) {
@@ -348,7 +537,9 @@ struct CrossFlow::Impl {
         result.converged = false;
         for (unsigned it = 0; it < s.max_picard_iterations; ++it) {
           const BlockVec previous = solution;
-          result.linear_iterations += assemble_and_solve(&previous, it > 0, load);
+          Linearization lin;
+          lin.w = &previous, lin.newton = it > 0, lin.load = load;
+          result.linear_iterations += assemble_and_solve(lin);
           ++result.picard_iterations;
           BlockVec diff = solution;
           diff.block(0) -= previous.block(0);
@@ -370,7 +561,12 @@ struct CrossFlow::Impl {
           break;
         }
       }
-      if (result.converged) forces();
+      if (result.converged) {
+        // the reactions of the converged state: the Picard form about u itself
+        current = Linearization{};
+        if (!s.stokes) current.w = &solution;
+        forces();
+      }
     } catch (const SolverControl::NoConvergence& e) {
       result.converged = false;
       result.message = "FGMRES did not converge: " + std::to_string(e.last_step) +
@@ -379,12 +575,111 @@ struct CrossFlow::Impl {
       result.converged = false;
       result.message = e.what();
     }
+    finish(t0);
+  }
+
+  void finish(std::chrono::steady_clock::time_point t0) {
     result.n_cells = tria.n_active_cells();
     result.n_dofs = dof.n_dofs();
     result.mesh_seconds = mesh.mesh_seconds;
     result.n_bead_faces = mesh.n_bead_faces;
     result.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  // The time-dependent solve (header): from the air at rest (or the Stokes state) to end_time in
+  // steps of dt, BDF1 then BDF2 with w = 2u^n - u^(n-1); after every step the reactions, one
+  // history sample, and the running mean of the bead forces over the averaging window.
+  void march() {
+    const double dt = s.time_step;
+    const unsigned steps = unsigned(std::ceil(s.end_time / dt - 1e-9));
+    if (s.start_from_stokes) {
+      result.linear_iterations += assemble_and_solve(Linearization{});
+    } else {
+      solution = 0;
+      constraints.distribute(solution); // the boundary values (uniform stream)
+    }
+    BlockVec u_n = solution, u_nm1 = solution;
+    advection.reinit(solution), history.reinit(solution);
+    const unsigned nb = n_beads();
+    std::vector<CrossFlowForce> sum(nb);
+    std::array<double, 3> wall_sum{0, 0, 0};
+    result.converged = false;
+    for (unsigned n = 0; n < steps; ++n) {
+      const bool first = n == 0;
+      Linearization lin;
+      lin.alpha = first ? 1 / dt : 1.5 / dt;
+      history = u_n;
+      if (first) {
+        history *= 1 / dt;
+        advection = u_n;
+      } else {
+        history.sadd(2 / dt, -0.5 / dt, u_nm1); // (4u^n - u^(n-1)) / (2dt)
+        advection = u_n;
+        advection.sadd(2.0, -1.0, u_nm1); // 2u^n - u^(n-1)
+      }
+      lin.history = &history;
+      lin.time_step = dt;
+      lin.supg = s.supg;
+      if (!s.stokes) lin.w = &advection;
+      // the initial guess of FGMRES is w (Stokes: u^n)
+      if (s.stokes) advection = u_n;
+      const unsigned its = assemble_and_solve(lin, &advection);
+      result.linear_iterations += its;
+      u_nm1 = u_n;
+      u_n = solution;
+      const auto t_forces = std::chrono::steady_clock::now();
+      forces();
+      result.force_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_forces).count();
+      CrossFlowSample smp;
+      smp.time = (n + 1) * dt;
+      for (unsigned b = 0; b < nb; ++b) smp.bead_force_y += result.bead_force[b].total[1];
+      smp.first_bead_force_y = result.bead_force.front().total[1];
+      smp.middle_bead_force_y = result.bead_force[nb / 2].total[1];
+      smp.wall_force_y = result.wall_reaction[1];
+      smp.inertia_y = result.inertia;
+      smp.convective_flux = result.convective_flux;
+      smp.flow_rate = result.flow_rate;
+      smp.max_velocity = result.max_velocity;
+      smp.max_courant = last_courant;
+      smp.linear_iterations = its;
+      result.history.push_back(smp);
+      ++result.time_steps;
+      if (s.verbose)
+        std::fprintf(stderr,
+                     "cross flow: step %u, t %.4g s, %u FGMRES iterations, bead force %.4g N, max "
+                     "|u| %.4g m/s, Courant %.3g (so far: assembly %.1f s, AMG %.1f s [%u], "
+                     "FGMRES %.1f s, forces %.1f s)\n",
+                     n + 1, smp.time, its, smp.bead_force_y, smp.max_velocity, last_courant,
+                     result.assembly_seconds, result.amg_seconds, result.amg_builds,
+                     result.krylov_seconds, result.force_seconds);
+      if (!std::isfinite(smp.bead_force_y) || !std::isfinite(smp.max_velocity)) {
+        result.message = "the time-dependent solve blew up at t = " + std::to_string(smp.time);
+        return;
+      }
+      if (smp.time >= s.average_from * s.end_time - 1e-12 * s.end_time) {
+        ++result.averaged_steps;
+        for (unsigned b = 0; b < nb; ++b)
+          for (unsigned c = 0; c < 3; ++c) {
+            sum[b].total[c] += result.bead_force[b].total[c];
+            sum[b].pressure[c] += result.bead_force[b].pressure[c];
+            sum[b].viscous[c] += result.bead_force[b].viscous[c];
+          }
+        for (unsigned c = 0; c < 3; ++c) wall_sum[c] += result.wall_reaction[c];
+      }
+    }
+    if (result.averaged_steps > 0) {
+      const double inv = 1.0 / result.averaged_steps;
+      for (unsigned b = 0; b < nb; ++b)
+        for (unsigned c = 0; c < 3; ++c) {
+          result.bead_force[b].total[c] = sum[b].total[c] * inv;
+          result.bead_force[b].pressure[c] = sum[b].pressure[c] * inv;
+          result.bead_force[b].viscous[c] = sum[b].viscous[c] * inv;
+        }
+      for (unsigned c = 0; c < 3; ++c) result.wall_reaction[c] = wall_sum[c] * inv;
+    }
+    result.converged = true;
   }
 };
 
@@ -487,6 +782,37 @@ std::vector<std::string> write_cross_flow_pictures(const CrossFlow& flow,
     written.push_back(file);
   }
   return written;
+}
+
+std::vector<std::string> write_cross_flow_history(const CrossFlowResult& r,
+                                                  const std::string& prefix) {
+  if (r.history.empty()) return {};
+  const std::string csv_file = prefix + "cross_flow_history.csv";
+  {
+    SeriesCsv csv(csv_file,
+                  {"time [s]", "F_y beads [N]", "F_y first bead [N]", "F_y middle bead [N]",
+                   "F_y walls [N]", "inertia_y [N]", "convective flux_y [N]", "flow rate [m^3/s]",
+                   "max |u| [m/s]", "max Courant", "FGMRES iterations"});
+    for (const CrossFlowSample& h : r.history)
+      csv.row({h.time, h.bead_force_y, h.first_bead_force_y, h.middle_bead_force_y, h.wall_force_y,
+               h.inertia_y, h.convective_flux, h.flow_rate, h.max_velocity, h.max_courant,
+               double(h.linear_iterations)});
+  }
+  std::vector<double> t, beads, first, middle;
+  for (const CrossFlowSample& h : r.history) {
+    t.push_back(1e3 * h.time);
+    beads.push_back(1e6 * h.bead_force_y);
+    first.push_back(1e6 * h.first_bead_force_y * double(r.bead_force.size()));
+    middle.push_back(1e6 * h.middle_bead_force_y * double(r.bead_force.size()));
+  }
+  analysis::Plot plot("AIR FORCE ON THE CHAIN ACROSS IT (Y), TIME-DEPENDENT FLOW", "TIME (MS)",
+                      "FORCE (UN)");
+  plot.add_line(t, beads, "ALL BEADS", 0);
+  plot.add_line(t, first, "END BEAD X N", 1);
+  plot.add_line(t, middle, "MIDDLE BEAD X N", 2);
+  const std::string png_file = prefix + "cross_flow_force_history.png";
+  plot.write_png(png_file);
+  return {csv_file, png_file};
 }
 
 } // namespace airgrain::chain

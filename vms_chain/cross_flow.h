@@ -11,6 +11,24 @@
 // Weak form, u the velocity, p the pressure, w the previous Picard iterate (w = 0: Stokes):
 //   ∫ 2 mu eps(u):eps(v) + rho (w·∇u)·v - p div v - q div u dV = ∫_inlet p_in v_y dA
 // (symmetric-gradient form: the natural boundary condition is the traction sigma n).
+//
+// Time-dependent Navier–Stokes (`time_scheme = bdf2`, for loads where no steady solve converges):
+// BDF2 in time (BDF1 for the first step) with the advecting velocity extrapolated,
+// w = 2u^n - u^(n-1), so that every step is one linear Oseen problem (semi-implicit, second order;
+// Elman, Silvester & Wathen 2014 §9.4; the scheme of deal.II step-35's convection term):
+//   ∫ rho (alpha u - h)·v dV + [the steady form with w],   du/dt ≈ alpha u - h,
+//   BDF1: alpha = 1/dt, h = u^n/dt;  BDF2: alpha = 3/(2dt), h = (4u^n - u^(n-1))/(2dt).
+// Residual-based stabilization (SUPG; Brooks & Hughes 1982; Tezduyar 1991), added to the
+// Galerkin form with the test function tau (w·∇)v:
+//   ∫ tau (w·∇v)·[rho (alpha u - h) + rho (w·∇)u + ∇p] dV,
+//   tau = [(2/dt)^2 + (2|w|/h_K)^2 + 9 (4 nu/h_K^2)^2]^(-1/2),  h_K = (6|K|/pi)^(1/3) / 2
+// (the cell's equivalent-sphere diameter over the velocity degree); the viscous term of the
+// residual, -mu Δu, is left out (P2: it is not zero, so the stabilization is consistent to
+// O(tau mu |D^2 u|) only). Taylor–Hood needs no pressure stabilization (PSPG).
+// The Schur complement of the time-dependent system is approximated after Cahouet & Chabard
+// (1988): S^-1 ≈ mu M_p^-1 + rho alpha L_p^-1, L_p the pressure Laplacian with p = 0 on the
+// traction (inlet/outlet) boundaries, one ML AMG V-cycle for L_p^-1; the velocity block gets the
+// non-symmetric smoothed-aggregation AMG.
 // Boundary conditions: beads no-slip; drive `pressure_drop` (the chain): normal traction -p_in n
 // with zero tangential velocity on the inlet y = y_lo, traction 0 with zero tangential velocity on
 // the outlet y = y_hi; side walls z = ±W and end walls x = x_lo, x_hi: slip (u·n = 0, zero
@@ -33,6 +51,10 @@
 namespace airgrain::chain {
 
 enum class CrossFlowDrive { pressure_drop, uniform_stream };
+// steady: Stokes, or Navier–Stokes by continuation + Picard/Newton; bdf2: time-dependent (Stokes or
+// Navier–Stokes) from `initial_state` to `end_time`, the bead forces averaged over the window
+// [average_from * end_time, end_time].
+enum class CrossFlowTimeScheme { steady, bdf2 };
 
 struct CrossFlowSettings {
   CrossFlowGeometry geometry;
@@ -52,6 +74,30 @@ struct CrossFlowSettings {
   double linear_tolerance = 1e-9;  // FGMRES, relative residual (Stokes)
   double nonlinear_linear_tolerance = 1e-7; // FGMRES in the Picard/Newton steps
   unsigned max_linear_iterations = 1500;
+  // time-dependent solve (time_scheme = bdf2)
+  CrossFlowTimeScheme time_scheme = CrossFlowTimeScheme::steady;
+  double time_step = 2e-6;        // dt [s]
+  double end_time = 1e-3;         // [s]
+  double average_from = 0.5;      // the force window starts at average_from * end_time
+  bool supg = true;               // the streamline-upwind stabilization (Navier–Stokes)
+  bool start_from_stokes = false; // initial state: the Stokes solution (else the air at rest:
+                                  // the pressure difference switched on at t = 0)
+};
+
+// One time step of the time-dependent solve: the y components (flow direction) of the air force
+// on all the beads and on the walls (consistent reactions), the y momentum of the air, the flow.
+struct CrossFlowSample {
+  double time = 0;                // [s]
+  double bead_force_y = 0;        // sum over the beads [N]
+  double first_bead_force_y = 0;  // bead 0 [N]
+  double middle_bead_force_y = 0; // bead N/2 [N]
+  double wall_force_y = 0;        // [N]
+  double inertia_y = 0;           // ∫ rho (du/dt)_y dV of the step [N]
+  double convective_flux = 0;     // ∫ rho ((w·∇)u)_y dV [N]
+  double flow_rate = 0;           // through the outlet [m^3/s]
+  double max_velocity = 0;        // [m/s]
+  double max_courant = 0;         // max over the cells of |u| dt / h_K
+  unsigned linear_iterations = 0;
 };
 
 struct CrossFlowForce {
@@ -72,6 +118,14 @@ struct CrossFlowResult {
   double flow_rate = 0;                              // through the outlet [m^3/s]
   double inlet_area = 0;                             // [m^2]
   double convective_flux = 0; // ∫ rho (u·∇u)_y dV = net y-momentum outflow [N]
+  double inertia = 0;         // ∫ rho (du/dt)_y dV of the last step (bdf2) [N]
+  // bdf2: one sample per step; bead_force is then the mean over the averaging window
+  std::vector<CrossFlowSample> history;
+  unsigned time_steps = 0, averaged_steps = 0;
+  unsigned amg_builds = 0; // velocity-block AMG hierarchies built (bdf2 keeps one over steps)
+  // wall time of the parts [s]: assembly, AMG set-up, FGMRES, the reactions and flow figures
+  double assembly_seconds = 0, amg_seconds = 0, krylov_seconds = 0, force_seconds = 0;
+  double max_courant = 0; // over all steps
 };
 
 class CrossFlow {
@@ -102,5 +156,11 @@ private:
 std::vector<std::string> write_cross_flow_pictures(const CrossFlow& flow,
                                                    const CrossFlowGeometry& g,
                                                    const std::string& prefix);
+
+// Time-dependent solve: writes <prefix>cross_flow_history.csv (one row per step) and
+// <prefix>cross_flow_force_history.png (the y force on the beads over time against the channel's
+// Delta p A); returns the file names (none for a steady solve).
+std::vector<std::string> write_cross_flow_history(const CrossFlowResult& r,
+                                                  const std::string& prefix);
 
 } // namespace airgrain::chain

@@ -1,0 +1,153 @@
+// Validation of the time-dependent 3D cross-flow solver (vms_chain/cross_flow.h, time scheme
+// bdf2: BDF2, extrapolated advection, SUPG, Cahouet–Chabard preconditioner). Figures and commands:
+// docs/chain.md §7c.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "tests/measured.h"
+#include "vms_chain/axisymmetric_flow.h"
+#include "vms_chain/cross_flow.h"
+
+using namespace airgrain::chain;
+
+namespace {
+
+// A sphere of radius a = 1 on the axis of a tube of radius a / lambda, in the frame of the sphere
+// moving at U = 1 along the tube at rest (u = U on the inlet and the mantle, traction-free
+// outlet), rho = 1, mu = 2 / Re (Re = rho U d / mu).
+CrossFlowSettings sphere_in_tube(double lambda, double re, double h_bead, double length) {
+  CrossFlowSettings s;
+  s.geometry.cylinder = true;
+  s.geometry.cylinder_radius = 1 / lambda;
+  s.geometry.y_lo = -length, s.geometry.y_hi = length;
+  s.geometry.centres = {{0, 0, 0}};
+  s.geometry.bead_radius = 1;
+  s.geometry.bead_size = h_bead;
+  s.geometry.far_size = 1.5;
+  s.geometry.growth = 0.35;
+  s.density = 1, s.viscosity = 2 / re;
+  s.stokes = false;
+  s.drive = CrossFlowDrive::uniform_stream;
+  s.stream_velocity = 1;
+  s.time_scheme = CrossFlowTimeScheme::bdf2;
+  return s;
+}
+
+// The same tube in the axisymmetric Q2 solver (validated against Clift et al. and Bohlin in
+// flow_validation_test): the steady drag F_y of the sphere.
+double axisymmetric_drag(double lambda, double re, double length) {
+  AxisymmetricFlowSettings s;
+  s.bead_radius = 1;
+  s.tube_radius = 1 / lambda;
+  s.upstream_length = s.downstream_length = length;
+  s.cells_per_half_circle = 32;
+  s.degree = 2;
+  s.density = 1, s.viscosity = 2 / re;
+  s.drive = FlowDrive::uniform_stream;
+  s.stream_velocity = 1;
+  AxisymmetricFlow flow(s);
+  const auto& r = flow.solve();
+  EXPECT_TRUE(r.converged) << r.message;
+  return r.bead_force.at(0).axial;
+}
+
+} // namespace
+
+// The steady limit: marched from the Stokes state at Re 20 until the drag no longer changes, the
+// time-dependent solve must give the steady drag of the same tube from the axisymmetric solver.
+TEST(CrossFlowTransient, ReachesTheSteadyDragOfTheAxisymmetricSolverAtReynolds20) {
+  const double lambda = 0.2, re = 20, length = 12;
+  CrossFlowSettings s = sphere_in_tube(lambda, re, 0.3, length);
+  s.start_from_stokes = true;
+  s.time_step = 1.0, s.end_time = 30, s.average_from = 0.999; // the last step only
+  CrossFlow flow(s);
+  const CrossFlowResult& r = flow.solve();
+  ASSERT_TRUE(r.converged) << r.message;
+  const double f = r.bead_force[0].total[1];
+  const double f_prev = r.history[r.history.size() - 2].bead_force_y;
+  const double ref = axisymmetric_drag(lambda, re, length);
+  std::printf("%u cells, %u dofs, %u steps, %u FGMRES iterations (%.1f per step), %.1f s; drag "
+              "%.6f (step before %.6f), axisymmetric %.6f, ratio %.5f; max Courant %.2f\n",
+              r.n_cells, r.n_dofs, r.time_steps, r.linear_iterations,
+              double(r.linear_iterations) / r.time_steps, r.wall_seconds, f, f_prev, ref, f / ref,
+              r.max_courant);
+  // The flow is steady at the end: the last step changes the drag by less than 1e-4 (the slowest
+  // transient, the wake's, decays like exp(-t U / L) with L of a few d).
+  EXPECT_LT(std::abs(f / f_prev - 1), 1e-4);
+  // 2 %: the 3D tetrahedral mesh (h = 0.3 a on the sphere; in Stokes flow it is 0.2 % off Bohlin
+  // at 0.2 a) and the SUPG term (its residual lacks -mu Δu, an O(tau) inconsistency) against the
+  // axisymmetric Q2 solution, which is 0.1 % from the published values.
+  airgrain::testing::report_measured("cross_flow_transient_re20_drag_over_axisymmetric", f / ref,
+                                     1.0, 0.02, "axisymmetric solver, same tube, lambda 0.2");
+  EXPECT_NEAR(f / ref, 1.0, 0.02);
+}
+
+// The time integrator is second order: from the Stokes state at Re 20, the drag at t = 2 a / U
+// with dt = 0.4, 0.2, 0.1 (Galerkin, no SUPG, so that the spatial operator does not depend on
+// dt): successive differences must shrink by about 4.
+TEST(CrossFlowTransient, TimeIntegratorIsSecondOrder) {
+  std::vector<double> f;
+  for (const double dt : {0.4, 0.2, 0.1}) {
+    CrossFlowSettings s = sphere_in_tube(0.2, 20, 0.4, 8);
+    s.start_from_stokes = true;
+    s.supg = false;
+    s.time_step = dt, s.end_time = 2, s.average_from = 0.999;
+    CrossFlow flow(s);
+    const CrossFlowResult& r = flow.solve();
+    ASSERT_TRUE(r.converged) << r.message;
+    f.push_back(r.bead_force[0].total[1]);
+    std::printf("dt %.2f: drag %.8f, %u steps, %.1f s\n", dt, f.back(), r.time_steps,
+                r.wall_seconds);
+  }
+  const double ratio = (f[0] - f[1]) / (f[1] - f[2]);
+  const double order = std::log2(ratio);
+  std::printf("difference ratio %.3f, observed order %.3f\n", ratio, order);
+  // Order 2 gives a ratio of 4; 1.6 to 2.6 allows the pre-asymptotic range at 5 to 20 steps
+  // (first order would give 1).
+  airgrain::testing::report_measured("cross_flow_transient_bdf2_order", order, 2.0, 0.4, "BDF2: 2");
+  EXPECT_GT(order, 1.6);
+  EXPECT_LT(order, 2.6);
+}
+
+// Conservation of momentum in time: the air in a channel across 3 beads (no-slip side walls),
+// Delta p = 20 Pa switched on with the air at rest. At every step the y momentum balance of the
+// discrete system, Delta p A = F_beads + F_walls + ∫ rho (du/dt)_y + ∫ rho ((w·∇)u)_y, holds with
+// the consistent reactions (SUPG adds nothing to it: its test function (w·∇)e_y vanishes), and
+// early on most of Delta p A accelerates the air.
+TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
+  const double sigma = 330e-6, r = 0.5 * sigma, spacing = sigma - 6.6e-8;
+  CrossFlowSettings s;
+  CrossFlowGeometry& g = s.geometry;
+  for (int i = 0; i < 3; ++i) g.centres.push_back({(i - 1) * spacing, 0, 0});
+  g.bead_radius = r, g.neck_radius = 0.3 * r;
+  g.x_lo = g.centres.front()[0] - r - 0.5 * sigma, g.x_hi = g.centres.back()[0] + r + 0.5 * sigma;
+  g.y_lo = -2 * sigma, g.y_hi = 2 * sigma, g.z_lo = -sigma, g.z_hi = sigma;
+  g.bead_size = 0.4 * r, g.far_size = 1.5 * r, g.growth = 0.4;
+  s.stokes = false;
+  s.inlet_pressure = 20;
+  s.slip_side_walls = false;
+  s.time_scheme = CrossFlowTimeScheme::bdf2;
+  s.time_step = 5e-6, s.end_time = 3e-5, s.average_from = 0.5;
+  CrossFlow flow(s);
+  const CrossFlowResult& res = flow.solve();
+  ASSERT_TRUE(res.converged) << res.message;
+  const double dpa = s.inlet_pressure * res.inlet_area;
+  // 2e-5: FGMRES stops at a relative residual of 1e-7 of the right-hand side, which holds
+  // rho h / alpha ~ the air's momentum; the balance is otherwise exact algebra of the scheme.
+  for (const CrossFlowSample& h : res.history) {
+    const double balance =
+        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux) / dpa;
+    std::printf("t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
+                "balance %.8f, max |u| %.3f m/s, %u FGMRES iterations\n",
+                h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux, balance,
+                h.max_velocity, h.linear_iterations);
+    EXPECT_NEAR(balance, 1.0, 2e-5) << "t " << h.time;
+  }
+  // The first step (5 us, the viscous time of the cell layer near the beads is ~ (0.4 r)^2 / nu
+  // ~ 20 us): the air still accelerates, so the inertia carries more than half of Delta p A.
+  EXPECT_GT(res.history.front().inertia_y / dpa, 0.5);
+  // ... and its share falls as the wall and bead shear build up.
+  EXPECT_LT(res.history.back().inertia_y, res.history.front().inertia_y);
+}
