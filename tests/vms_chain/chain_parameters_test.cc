@@ -12,12 +12,12 @@ namespace {
 
 const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_paper_11_beads.prm";
 
-ChainParameters parse(const std::vector<std::string>& overrides) {
+ChainParameters parse(const std::vector<std::string>& overrides, const std::string& file = scene) {
   dealii::ParameterHandler prm;
   ChainParameters::declare(prm);
-  parse_parameters(prm, scene, overrides);
+  parse_parameters(prm, file, overrides);
   ChainParameters p;
-  p.parse(prm, scene);
+  p.parse(prm, file);
   return p;
 }
 
@@ -74,6 +74,36 @@ TEST(ChainParameters, CrossFlowScene) {
   EXPECT_THROW(parse({"Air load/Cross flow/far cell size=0.1"}), InputError);
   EXPECT_THROW(parse({"Air load/Cross flow/side walls=periodic"}), InputError);
   EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=cross flow"}), InputError);
+  EXPECT_EQ(p.cross_flow.time_scheme, CrossFlowTimeScheme::steady);
+}
+
+TEST(ChainParameters, TimeDependentCrossFlow) {
+  const ChainParameters p =
+      parse({"Air load/model=cross flow", "Air load/Cross flow/equations=navier-stokes",
+             "Air load/Cross flow/time scheme=bdf2", "Air load/Cross flow/time step=5e-6",
+             "Air load/Cross flow/end time=2e-4", "Air load/Cross flow/average from=0.25",
+             "Air load/Cross flow/stabilization=none", "Air load/Cross flow/initial state=stokes"});
+  const CrossFlowSettings& c = p.cross_flow;
+  EXPECT_EQ(c.time_scheme, CrossFlowTimeScheme::bdf2);
+  EXPECT_FALSE(c.stokes);
+  EXPECT_DOUBLE_EQ(c.time_step, 5e-6);
+  EXPECT_DOUBLE_EQ(c.end_time, 2e-4);
+  EXPECT_DOUBLE_EQ(c.average_from, 0.25);
+  EXPECT_FALSE(c.supg);
+  EXPECT_TRUE(c.start_from_stokes);
+  // a step longer than the simulated time is bad input
+  EXPECT_THROW(parse({"Air load/model=cross flow", "Air load/Cross flow/time scheme=bdf2",
+                      "Air load/Cross flow/time step=2e-3", "Air load/Cross flow/end time=1e-3"}),
+               InputError);
+  EXPECT_THROW(parse({"Air load/Cross flow/average from=1.5"}), InputError);
+  EXPECT_THROW(parse({"Air load/Cross flow/time scheme=crank-nicolson"}), InputError);
+  // the case file of docs/chain.md §7c
+  const ChainParameters ns =
+      parse({}, std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_cross_flow_navier_stokes.prm");
+  EXPECT_EQ(ns.air_load, AirLoadModel::cross_flow);
+  EXPECT_EQ(ns.cross_flow.time_scheme, CrossFlowTimeScheme::bdf2);
+  EXPECT_FALSE(ns.cross_flow.stokes);
+  EXPECT_DOUBLE_EQ(ns.cross_flow.inlet_pressure, 20);
 }
 
 TEST(ChainParameters, ThreeDimensionalScene) {

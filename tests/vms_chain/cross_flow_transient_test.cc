@@ -90,7 +90,7 @@ TEST(CrossFlowTransient, ReachesTheSteadyDragOfTheAxisymmetricSolverAtReynolds20
 TEST(CrossFlowTransient, TimeIntegratorIsSecondOrder) {
   std::vector<double> f;
   for (const double dt : {0.4, 0.2, 0.1}) {
-    CrossFlowSettings s = sphere_in_tube(0.2, 20, 0.4, 8);
+    CrossFlowSettings s = sphere_in_tube(0.2, 20, 0.5, 6);
     s.start_from_stokes = true;
     s.supg = false;
     s.time_step = dt, s.end_time = 2, s.average_from = 0.999;
