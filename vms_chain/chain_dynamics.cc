@@ -128,7 +128,27 @@ ChainDynamicsResult run_chain_dynamics(const ChainDynamicsSettings& s) {
   const long long every = std::max<long long>(1, std::llround(s.output_interval / s.dt));
   const long long n_steps = std::llround(s.end_time / s.dt);
   double stop_time = 1e300;
+  // The time-dependent air load at time t (linear between the samples).
+  const bool load_in_time = !s.air_force_times.empty();
+  if (load_in_time && s.air_force_history.size() != s.air_force_times.size())
+    throw std::invalid_argument("run_chain_dynamics: air_force_history and air_force_times differ");
+  std::size_t k_load = 0;
+  auto set_air_load = [&](double t) {
+    const std::vector<double>& ts = s.air_force_times;
+    while (k_load + 1 < ts.size() && ts[k_load + 1] <= t) ++k_load;
+    const double w = k_load + 1 < ts.size() && t > ts[k_load]
+                         ? (t - ts[k_load]) / (ts[k_load + 1] - ts[k_load])
+                         : 0.0;
+    const std::size_t k1 = std::min(k_load + 1, ts.size() - 1);
+    for (std::size_t i = 0; i < sys.particles.n_local(); ++i) {
+      const int id = sys.particles.id[i];
+      if (id >= n) continue;
+      const Vec3 a = s.air_force_history[k_load].at(id), b = s.air_force_history[k1].at(id);
+      sys.fluid.force[i] = a + w * (b - a);
+    }
+  };
   for (long long step = 1; step <= n_steps && sys.time < stop_time; ++step) {
+    if (load_in_time) set_air_load(sys.time + 0.5 * s.dt); // the load of the step's midpoint
     sys.step();
     gather();
     if (springs && res.rolling_limit_time < 0 && springs->any_limited())

@@ -31,6 +31,11 @@ struct ChainDynamicsSettings {
   // Per-bead air force [N] (chain frame, x along the chain); empty: the prescribed load
   // Delta p pi R^2 along +y on every bead. Set from the air flow solved around the chain.
   std::vector<Vec3> air_forces;
+  // A time-dependent air load instead (from the time-dependent cross flow): per-bead forces
+  // air_force_history[k][bead] at the times air_force_times[k] (ascending), linear in between, the
+  // first before and the last after them. Empty: air_forces (constant).
+  std::vector<double> air_force_times;
+  std::vector<std::vector<Vec3>> air_force_history;
   double dt = 5e-8;
   double end_time = 1e-2;
   double output_interval = 2e-5;

@@ -121,6 +121,11 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("stabilization", "supg", Patterns::Selection("supg|none"),
                     "Time-dependent Navier-Stokes: the residual-based streamline-upwind "
                     "Petrov-Galerkin term (vms_chain/cross_flow.h) or the plain Galerkin form");
+  prm.declare_entry("load in time", "mean", Patterns::Selection("mean|history"),
+                    "Time-dependent solve: the breakage stage is loaded by the bead forces' mean "
+                    "over the averaging window (constant), or by their history from t = 0 (the "
+                    "air accelerating after Delta p is switched on; linear between the steps, the "
+                    "last value after the end time); the run reports t_chain for both");
   prm.declare_entry("initial state", "rest", Patterns::Selection("rest|stokes"),
                     "Time-dependent solve: the air at rest with the pressure difference switched "
                     "on at t = 0, or the Stokes flow of the full load");
@@ -357,6 +362,11 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     c.average_from = prm.get_double("average from");
     c.supg = prm.get("stabilization") == "supg";
     c.start_from_stokes = prm.get("initial state") == "stokes";
+    cross_flow_load_in_time = prm.get("load in time") == "history";
+    if (air_load == AirLoadModel::cross_flow && cross_flow_load_in_time &&
+        c.time_scheme != CrossFlowTimeScheme::bdf2)
+      reject_parameter(file, "Air load/Cross flow/load in time", "history",
+                       "mean unless time scheme = bdf2 (a steady flow has no history)");
     if (air_load == AirLoadModel::cross_flow && c.time_scheme == CrossFlowTimeScheme::bdf2 &&
         !(c.time_step <= c.end_time))
       reject_parameter(file, "Air load/Cross flow/time step", text(c.time_step),

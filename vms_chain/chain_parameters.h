@@ -36,7 +36,10 @@ struct ChainParameters {
   ChainDynamicsSettings dynamics; // the breakage stage
   AirLoadModel air_load = AirLoadModel::prescribed;
   AxisymmetricFlowSettings flow; // the air flow along the chain (air_load = flow)
-  CrossFlowSettings cross_flow;  // the 3D air flow across the chain (air_load = cross_flow)
+  CrossFlowSettings cross_flow;
+  // time-dependent cross flow: the breakage stage sees the air force as it builds up (the
+  // per-step history) instead of its mean over the averaging window
+  bool cross_flow_load_in_time = false; // the 3D air flow across the chain (air_load = cross_flow)
   ContactModulus contact_modulus = ContactModulus::galerkin;
   bool compare_with_hertz_chain = true;
   bool accept_unsafe_dt = false;

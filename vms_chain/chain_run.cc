@@ -301,8 +301,10 @@ int ChainRun::run_chain_study() {
                 << " N along the chain (prescribed dp pi R^2 = " << num(f_prescribed) << " N)\n";
   }
 
-  // The 3D air flow across the chain (paper Fig. 4 a), solved once: its per-bead forces are the
-  // constant air load of the breakage stage.
+  // The 3D air flow across the chain (paper Fig. 4 a), solved once: its per-bead forces (steady, or
+  // the mean of the time-dependent flow, or its history) are the air load of the breakage stage.
+  std::vector<double> history_times;
+  std::vector<std::vector<Vec3>> history_forces;
   if (p_.air_load == AirLoadModel::cross_flow) {
     const int t_air =
         timers_.add("air cross flow", TimerTable::Kind::effect,
@@ -348,6 +350,17 @@ int ChainRun::run_chain_study() {
       }
     }
     const int n = p_.dynamics.n_beads;
+    // the per-step history of the time-dependent flow (the load as the air builds up)
+    for (const CrossFlowSample& h : fr.history) {
+      history_times.push_back(h.time);
+      std::vector<Vec3> f;
+      for (const auto& b : h.bead_force) f.push_back({b[0], b[1], b[2]});
+      history_forces.push_back(std::move(f));
+    }
+    if (p_.cross_flow_load_in_time) {
+      d.air_force_times = history_times;
+      d.air_force_history = history_forces;
+    }
     figure("cross_flow_total_force_y_N", total[1]);
     figure("cross_flow_mean_bead_force_y_N", total[1] / n);
     figure("cross_flow_first_bead_force_y_N", fr.bead_force.front().total[1]);
@@ -410,6 +423,31 @@ int ChainRun::run_chain_study() {
   {
     auto sc = timers_.scope(t_out);
     write_history(dyn, "displacement");
+  }
+  // Time-dependent cross flow: t_chain under the other load as well (mean or history).
+  if (!history_times.empty()) {
+    ChainDynamicsSettings other = d;
+    other.air_force_times.clear(), other.air_force_history.clear();
+    if (!p_.cross_flow_load_in_time)
+      other.air_force_times = history_times, other.air_force_history = history_forces;
+    ChainDynamicsResult o;
+    {
+      auto sc = timers_.scope(t_dyn);
+      o = run_chain_dynamics(other);
+    }
+    const double t_other = o.breached ? o.chain_lifetime : -1.0;
+    figure(p_.cross_flow_load_in_time ? "chain_lifetime_mean_air_load_s"
+                                      : "chain_lifetime_air_load_history_s",
+           t_other);
+    figure(p_.cross_flow_load_in_time ? "chain_lifetime_air_load_history_s"
+                                      : "chain_lifetime_mean_air_load_s",
+           dyn.breached ? dyn.chain_lifetime : -1.0);
+    if (!quiet)
+      std::cerr << "breakage under the " << (p_.cross_flow_load_in_time ? "mean" : "history of the")
+                << " air load: "
+                << (o.breached ? "t_chain = " + num(o.chain_lifetime) + " s"
+                               : std::string("no breach"))
+                << "\n";
   }
   figure("modulus_scale", d.modulus_scale);
   figure("dt_s", d.dt);

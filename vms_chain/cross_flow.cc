@@ -634,7 +634,10 @@ struct CrossFlow::Impl {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_forces).count();
       CrossFlowSample smp;
       smp.time = (n + 1) * dt;
-      for (unsigned b = 0; b < nb; ++b) smp.bead_force_y += result.bead_force[b].total[1];
+      for (unsigned b = 0; b < nb; ++b) {
+        smp.bead_force_y += result.bead_force[b].total[1];
+        smp.bead_force.push_back(result.bead_force[b].total);
+      }
       smp.first_bead_force_y = result.bead_force.front().total[1];
       smp.middle_bead_force_y = result.bead_force[nb / 2].total[1];
       smp.wall_force_y = result.wall_reaction[1];

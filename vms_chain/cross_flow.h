@@ -98,6 +98,7 @@ struct CrossFlowSample {
   double max_velocity = 0;        // [m/s]
   double max_courant = 0;         // max over the cells of |u| dt / h_K
   unsigned linear_iterations = 0;
+  std::vector<std::array<double, 3>> bead_force; // every bead's force (consistent reaction) [N]
 };
 
 struct CrossFlowForce {

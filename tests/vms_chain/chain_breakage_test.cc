@@ -141,5 +141,30 @@ TEST(ChainBreakage, HardCasesStayStable) {
   }
 }
 
+TEST(ChainBreakage, TimeDependentLoadSwitchedOnLaterShiftsTheBreach) {
+  // The air load as a history (the time-dependent cross flow's, chain_dynamics.h): zero until
+  // t1, then the prescribed Delta p pi R^2. The prestressed chain is in equilibrium without load,
+  // so nothing happens before t1 and the breach comes t1 after the constant load's.
+  ChainDynamicsSettings s = paper_chain();
+  const ChainDynamicsResult ref = run_chain_dynamics(s);
+  const double t1 = 1e-4;
+  const Vec3 f{0, air_force(s), 0};
+  s.air_force_times = {0, t1, t1 + s.dt, s.end_time};
+  s.air_force_history = {std::vector<Vec3>(s.n_beads, Vec3{}), std::vector<Vec3>(s.n_beads, Vec3{}),
+                         std::vector<Vec3>(s.n_beads, f), std::vector<Vec3>(s.n_beads, f)};
+  const ChainDynamicsResult r = run_chain_dynamics(s);
+  ASSERT_TRUE(ref.breached && r.breached);
+  EXPECT_FALSE(r.yielded && r.yield_time < t1); // no slip before the load
+  // 1 %: the load's one-step ramp and the output-independent breach detection leave the shift
+  // exact to a few dt (5e-8 s) in principle; 1 % of t_chain allows the rounding of the
+  // equilibrium state, which seeds the buckling.
+  report_measured("chain: (t_chain(load from t1) - t1) / t_chain",
+                  (r.chain_lifetime - t1) / ref.chain_lifetime, 1, 0.01, "time shift of the load");
+  EXPECT_NEAR((r.chain_lifetime - t1) / ref.chain_lifetime, 1, 0.01);
+  // a mismatched history is a programming error
+  s.air_force_times.pop_back();
+  EXPECT_THROW(run_chain_dynamics(s), std::invalid_argument);
+}
+
 } // namespace
 } // namespace airgrain::chain
