@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <unordered_map>
+#include <utility>
 
 #include "meshfree/kd_tree.h"
 
@@ -77,6 +79,64 @@ private:
   std::array<int, dim> n_{};
   std::array<double, dim> cell_{};
   std::vector<std::vector<int>> bins_;
+};
+
+// The layer nodes placed so far, binned on cells of at least `radius` per axis, to find whether
+// a new one lies within `radius` of one of another grain (minimum image across periodic axes).
+template <int dim> class LayerNodeGrid {
+public:
+  LayerNodeGrid(const NodeCloud<dim>& cloud, double radius) : cloud_(cloud), radius_(radius) {
+    for (int a = 0; a < dim; ++a) {
+      n_[a] = std::max(1, static_cast<int>(cloud.settings.box[a] / radius));
+      cell_[a] = cloud.settings.box[a] / n_[a];
+    }
+  }
+  bool near_other_grain(const Point<dim>& x, int grain) const {
+    std::array<int, dim> c = cell(x);
+    const int combos = dim == 2 ? 9 : 27;
+    std::vector<long long> seen;
+    for (int m = 0; m < combos; ++m) {
+      std::array<int, dim> q{};
+      int code = m;
+      bool ok = true;
+      for (int a = 0; a < dim; ++a) {
+        q[a] = c[a] + code % 3 - 1;
+        code /= 3;
+        if (cloud_.settings.boundary[a] == AxisBoundary::periodic)
+          q[a] = (q[a] + n_[a]) % n_[a];
+        else if (q[a] < 0 || q[a] >= n_[a])
+          ok = false;
+      }
+      if (!ok) continue;
+      const long long k = key(q);
+      if (std::find(seen.begin(), seen.end(), k) != seen.end()) continue; // few cells per axis
+      seen.push_back(k);
+      const auto it = bins_.find(k);
+      if (it == bins_.end()) continue;
+      for (const auto& [y, g] : it->second)
+        if (g != grain && cloud_.difference(x, y).norm() < radius_) return true;
+    }
+    return false;
+  }
+  void add(const Point<dim>& x, int grain) { bins_[key(cell(x))].emplace_back(x, grain); }
+
+private:
+  std::array<int, dim> cell(const Point<dim>& x) const {
+    std::array<int, dim> c{};
+    for (int a = 0; a < dim; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor(x[a] / cell_[a])), 0, n_[a] - 1);
+    return c;
+  }
+  long long key(const std::array<int, dim>& c) const {
+    long long k = 0;
+    for (int a = dim - 1; a >= 0; --a) k = k * n_[a] + c[a];
+    return k;
+  }
+  const NodeCloud<dim>& cloud_;
+  double radius_;
+  std::array<int, dim> n_{};
+  std::array<double, dim> cell_{};
+  std::unordered_map<long long, std::vector<std::pair<Point<dim>, int>>> bins_;
 };
 
 template <int dim> void wrap(const CloudSettings<dim>& s, Point<dim>& x) {
@@ -194,6 +254,8 @@ NodeCloud<dim> generate_nodes(const CloudSettings<dim>& settings,
     add(x, NodeKind::pore, -1, Point<dim>::Zero(), 0.0);
   }
 
+  const bool separate = settings.layer_separation > 0 && settings.surface_layers > 0;
+  LayerNodeGrid<dim> layer_nodes(cloud, separate ? settings.layer_separation * h : h);
   for (std::size_t g = 0; g < grains.size(); ++g) {
     const double r = grains[g].radius;
     const double measure = dim == 3 ? 4 * M_PI * r * r : 2 * M_PI * r;
@@ -219,6 +281,11 @@ NodeCloud<dim> generate_nodes(const CloudSettings<dim>& settings,
             inside_box = false;
         // a layer node nearer to another grain than to its own is left to that grain's layers
         if (!inside_box || locate.surface_distance(y, static_cast<int>(g)) < l * layer) continue;
+        // a narrow throat keeps the earlier grain's layer (CloudSettings::layer_separation)
+        if (separate) {
+          if (layer_nodes.near_other_grain(y, static_cast<int>(g))) continue;
+          layer_nodes.add(y, static_cast<int>(g));
+        }
         add(y, NodeKind::pore, -1, Point<dim>::Zero(), 0.0);
       }
     }

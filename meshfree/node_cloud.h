@@ -10,6 +10,9 @@
 //  - surface nodes on every grain, one per h^2 of surface (3D, Fibonacci spiral) or per h of
 //    perimeter (2D, equal angles), carrying the outward normal and the surface element they
 //    represent; a surface node inside another grain (overlapping or touching grains) is dropped;
+//  - optionally (surface_layers) layers of pore nodes along the surface normals at R + l h/2; a
+//    layer node nearer than l h/2 to another grain is dropped, and (layer_separation > 0) so is
+//    one within layer_separation h of an earlier grain's layer node (narrow throats keep one);
 //  - boundary nodes on walls and pressure planes at the lateral lattice positions.
 // Grains moving: surface nodes are rigidly attached to their grain; the whole cloud is regenerated
 // from the grain positions whenever a grain has moved by more than `regeneration_distance` h since
@@ -44,6 +47,15 @@ template <int dim> struct CloudSettings {
   // l = 1..surface_layers); lattice nodes keep (surface_layers layer_spacing + 1/2) h away
   int surface_layers = 0;
   double layer_spacing = 0.5;
+  // Layer nodes of different grains keep at least layer_separation h from each other (0: no
+  // check, the rule before). Two surfaces 1 to 1.5 h apart put their layers at R + h/2 closer
+  // than h/2 to each other (they coincide at a gap of 1 h; in the chain scene every contact has
+  // an air gap of 1.2 h, docs/meshfree.md §7b); grains are taken in index order and a later
+  // grain's layer node within this distance of an earlier grain's is dropped, so the throat
+  // keeps one layer. The lattice keeps (surface_layers layer_spacing + 1/2) h from every surface
+  // and the layer nodes h/2 from other surfaces already, so these pairs are the only ones of
+  // different grains' pore nodes that can come arbitrarily close.
+  double layer_separation = 0;
   unsigned seed = 1;
 };
 

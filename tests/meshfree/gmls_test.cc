@@ -1,5 +1,6 @@
 // Node cloud, k-d tree and GMLS stencils: polynomial reproduction and convergence order.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -161,4 +162,90 @@ TEST(NodeCloud, GrainsCloserThanSpacing) {
   for (std::size_t i = 0; i < cloud.size(); ++i) f[i] = 2 * cloud.x[i][2];
   const Eigen::VectorXd gz = ops.gradient[2] * f;
   for (std::size_t i = 0; i < cloud.size(); ++i) EXPECT_NEAR(gz[i], 2.0, 1e-8);
+}
+
+// Node rule for narrow throats (CloudSettings::layer_separation, docs/meshfree.md §7b): two
+// grains whose surfaces are 1 to 1.5 h apart put their normal layers at R + h/2 closer than h/2
+// to each other. With the rule no two layer nodes of different grains are closer than h/2, the
+// throat keeps a layer, and a cloud without such throats is the same as without the rule. The
+// geometry is the chain scene's: 6 nodes per 330 um diameter, air radius 0.8 x 165 um.
+namespace {
+struct ThroatClouds {
+  NodeCloud<2> cloud;
+  std::vector<Grain<2>> grains;
+};
+
+ThroatClouds throat_pairs(const std::vector<double>& gaps_in_h, double separation) {
+  const double h = 330e-6 / 6, r = 0.8 * 165e-6;
+  CloudSettings<2> s;
+  s.spacing = h;
+  s.surface_layers = 1;
+  s.layer_separation = separation;
+  s.box = Point<2>(8 * r, 6 * r * double(gaps_in_h.size()));
+  ThroatClouds t;
+  for (std::size_t k = 0; k < gaps_in_h.size(); ++k) {
+    // pairs stacked along y, each throat tilted differently against the lattice
+    const double angle = 0.3 * double(k), d = 2 * r + gaps_in_h[k] * h;
+    const Point<2> mid(4 * r, 6 * r * (double(k) + 0.5)), axis(std::cos(angle), std::sin(angle));
+    Grain<2> a, b;
+    a.centre = mid - 0.5 * d * axis;
+    b.centre = mid + 0.5 * d * axis;
+    a.radius = b.radius = r;
+    t.grains.push_back(a);
+    t.grains.push_back(b);
+  }
+  t.cloud = generate_nodes(s, t.grains);
+  return t;
+}
+
+// the layer nodes (pore nodes within 0.75 h of a surface) of grain g
+std::vector<Point<2>> layer_nodes(const ThroatClouds& t, std::size_t g) {
+  std::vector<Point<2>> out;
+  for (std::size_t i = 0; i < t.cloud.size(); ++i) {
+    if (t.cloud.kind[i] != NodeKind::pore) continue;
+    const double d =
+        t.cloud.difference(t.cloud.x[i], t.grains[g].centre).norm() - t.grains[g].radius;
+    if (std::abs(d - 0.5 * t.cloud.spacing()) < 1e-9 * t.cloud.spacing())
+      out.push_back(t.cloud.x[i]);
+  }
+  return out;
+}
+
+double closest_layer_pair(const ThroatClouds& t, std::size_t a, std::size_t b) {
+  double best = 1e300;
+  for (const auto& x : layer_nodes(t, a))
+    for (const auto& y : layer_nodes(t, b)) best = std::min(best, t.cloud.difference(x, y).norm());
+  return best;
+}
+} // namespace
+
+TEST(NodeCloud, NarrowThroatKeepsOneLayer) {
+  const std::vector<double> gaps{1.05, 1.2, 1.3, 1.45};
+  const ThroatClouds before = throat_pairs(gaps, 0), after = throat_pairs(gaps, 0.5);
+  const double h = before.cloud.spacing();
+  double before_min = 1e300;
+  for (std::size_t k = 0; k < gaps.size(); ++k) {
+    const double b = closest_layer_pair(before, 2 * k, 2 * k + 1) / h;
+    const double a = closest_layer_pair(after, 2 * k, 2 * k + 1) / h;
+    before_min = std::min(before_min, b);
+    std::printf("closest layer nodes of the two grains across a throat of %.2f h: old rule "
+                "%.3f h, new rule %.3f h\n",
+                gaps[k], b, a);
+    // the rule itself (geometric, exact up to rounding)
+    EXPECT_GE(a, 0.5 - 1e-12) << "gap " << gaps[k] << " h";
+    // the throat keeps the earlier grain's layer: its layer nodes facing the other grain
+    int facing = 0;
+    for (const auto& x : layer_nodes(after, 2 * k))
+      facing += after.cloud.difference(x, after.grains[2 * k + 1].centre).norm() -
+                    after.grains[2 * k + 1].radius <
+                gaps[k] * h;
+    EXPECT_GT(facing, 0) << "gap " << gaps[k] << " h";
+  }
+  // the old rule does put layer nodes of facing grains closer than h/2 (what the rule is for)
+  EXPECT_LT(before_min, 0.5);
+  // no throat narrower than 1.5 h: the rule changes nothing
+  const ThroatClouds wide0 = throat_pairs({1.6, 2.5}, 0), wide1 = throat_pairs({1.6, 2.5}, 0.5);
+  ASSERT_EQ(wide0.cloud.size(), wide1.cloud.size());
+  for (std::size_t i = 0; i < wide0.cloud.size(); ++i)
+    EXPECT_EQ((wide0.cloud.x[i] - wide1.cloud.x[i]).norm(), 0.0);
 }
