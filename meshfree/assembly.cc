@@ -106,7 +106,8 @@ void AirGrainAssembly::restore(const AirCheckpoint& c) {
   k_ = std::max(1, int(std::lround(c.dt_air / dem_.settings.dt)));
   dt_air_ = k_ * dem_.settings.dt;
   settings_.flow.dt = dt_air_;
-  air_ = std::make_unique<MovingGrainFlow<2>>(settings_.cloud, settings_.flow, c.generated_at);
+  air_ = std::make_unique<MovingGrainFlow<2>>(settings_.cloud, settings_.flow, c.generated_at,
+                                              c.air.cloud_seed);
   air_->restore(c.air);
   air_steps_ = c.air_steps;
 }
@@ -125,6 +126,8 @@ AirStepReport AirGrainAssembly::step() {
   loads_seconds_ += seconds_since(t0);
   r.dt_air = dt_air_;
   r.dem_steps = k_;
+  r.below_tau_floor_range = settings_.flow.tau_dt_floor > 0 &&
+                            dt_air_ < bdf2_min_step_over_tau_floor * settings_.flow.tau_dt_floor;
   t0 = std::chrono::steady_clock::now();
   dem_.run(k_);
   dem_seconds_ += seconds_since(t0);

@@ -54,6 +54,8 @@ struct AirStepReport {
   bool regenerated = false;
   double courant = 0;     // max |u| dt_air / h after the step
   double grain_shift = 0; // max grain speed dt_air / h
+  // dt_air < bdf2_min_step_over_tau_floor x the tau floor (vms_flow.h): BDF2 is unstable there
+  bool below_tau_floor_range = false;
 };
 
 // The two gauzes (plane walls of the DEM the air passes through) at s.floor and s.ceiling (0: box

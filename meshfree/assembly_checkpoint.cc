@@ -47,6 +47,8 @@ void write_air_checkpoint(const AirCheckpoint& c, Hdf5File& f) {
   f.write_attribute("regenerations", std::int64_t(c.air.regenerations));
   f.write_attribute("air_dt", c.dt_air);
   f.write_attribute("air_steps", std::int64_t(c.air_steps));
+  // the lattice seed of the cloud (a cloud check may have changed it, moving_grains.h)
+  f.write("/air/cloud_seed", std::vector<std::int64_t>{c.air.cloud_seed});
 }
 
 AirCheckpoint read_air_checkpoint(const Hdf5File& f) {
@@ -69,6 +71,8 @@ AirCheckpoint read_air_checkpoint(const Hdf5File& f) {
   c.air.regenerations = int(f.read_attribute_int64("regenerations"));
   c.dt_air = f.read_attribute_double("air_dt");
   c.air_steps = f.read_attribute_int64("air_steps");
+  // checkpoints before the cloud check have no seed: -1, the settings' seed
+  if (f.has("/air/cloud_seed")) c.air.cloud_seed = f.read_int64("/air/cloud_seed").at(0);
   return c;
 }
 

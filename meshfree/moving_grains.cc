@@ -12,13 +12,16 @@ namespace airgrain::meshfree {
 template <int dim>
 MovingGrainFlow<dim>::MovingGrainFlow(const MovingCloudSettings<dim>& settings,
                                       const FlowSettings& flow,
-                                      const std::vector<Grain<dim>>& grains)
+                                      const std::vector<Grain<dim>>& grains, long long cloud_seed)
     : settings_(settings), flow_settings_(flow), grains_(grains) {
   if (!(settings.regeneration_distance > 0))
     throw std::invalid_argument("MovingGrainFlow: regeneration distance must be > 0");
   settings_.cloud.surface_layers = std::max(1, settings_.cloud.surface_layers);
   flow_settings_.wall_pressure = WallPressure::extrapolation;
-  generate();
+  if (settings_.check_tries > 0 &&
+      !(settings_.check_window > 0 && settings_.check_window < settings_.check_steps))
+    throw std::invalid_argument("MovingGrainFlow: need 0 < check window < check steps");
+  generate(cloud_seed);
 }
 
 template <int dim> double MovingGrainFlow<dim>::displacement_since_generation() const {
@@ -63,6 +66,7 @@ template <int dim> typename MovingGrainFlow<dim>::State MovingGrainFlow<dim>::st
   s.time = flow_->time;
   s.steps = flow_->steps;
   s.regenerations = regenerations_;
+  s.cloud_seed = cloud_seed();
   return s;
 }
 
@@ -85,14 +89,52 @@ template <int dim> void MovingGrainFlow<dim>::restore(const State& s) {
   regenerations_ = s.regenerations;
 }
 
-template <int dim> void MovingGrainFlow<dim>::generate() {
+template <int dim> void MovingGrainFlow<dim>::generate(long long forced_seed) {
   const auto start = std::chrono::steady_clock::now();
-  auto cloud = std::make_unique<NodeCloud<dim>>(generate_nodes(settings_.cloud, grains_));
   const int m = settings_.order;
-  find_neighbours(*cloud, static_cast<int>(settings_.stencil_factor * stencil_size(dim, m)),
-                  static_cast<int>(settings_.boundary_stencil_factor * monomial_count(dim, m)));
-  auto ops = std::make_unique<DifferentialOperators<dim>>(build_operators(*cloud, m));
-  auto flow = std::make_unique<VmsFlow<dim>>(*cloud, *ops, flow_settings_);
+  std::unique_ptr<NodeCloud<dim>> cloud;
+  std::unique_ptr<DifferentialOperators<dim>> ops;
+  std::unique_ptr<VmsFlow<dim>> flow;
+  auto build = [&](unsigned seed) {
+    CloudSettings<dim> cs = settings_.cloud;
+    cs.seed = seed;
+    cloud = std::make_unique<NodeCloud<dim>>(generate_nodes(cs, grains_));
+    find_neighbours(*cloud, static_cast<int>(settings_.stencil_factor * stencil_size(dim, m)),
+                    static_cast<int>(settings_.boundary_stencil_factor * monomial_count(dim, m)));
+    ops = std::make_unique<DifferentialOperators<dim>>(build_operators(*cloud, m));
+    flow = std::make_unique<VmsFlow<dim>>(*cloud, *ops, flow_settings_);
+    flow->grains = grains_;
+  };
+  const bool check = forced_seed < 0 && settings_.check_tries > 0 &&
+                     flow_settings_.model == FlowModel::stokes && flow_settings_.dt > 0 &&
+                     flow_settings_.solver == LinearSolver::direct;
+  if (!check) {
+    build(forced_seed >= 0 ? unsigned(forced_seed) : settings_.cloud.seed);
+  } else {
+    // the cloud check (MovingCloudSettings): the next seed while the step map grows
+    double best_growth = 0;
+    unsigned best_seed = settings_.cloud.seed;
+    bool passed = false;
+    checks_.last_growths.clear();
+    for (int k = 0; k < settings_.check_tries && !passed; ++k) {
+      const unsigned seed = settings_.cloud.seed + unsigned(k);
+      build(seed);
+      const double g = flow->perturbation_growth(settings_.check_steps, settings_.check_window, 7);
+      ++checks_.checked;
+      checks_.last_growths.push_back(g);
+      passed = g <= settings_.check_max_growth;
+      if (!passed) ++checks_.rejected;
+      if (k == 0 || g < best_growth) {
+        best_growth = g;
+        best_seed = seed;
+      }
+    }
+    if (!passed) {
+      ++checks_.unresolved;
+      build(best_seed);
+    }
+    checks_.largest_accepted_growth = std::max(checks_.largest_accepted_growth, best_growth);
+  }
   flow->grains = grains_;
   if (flow_) {
     // Carry u and p onto the new nodes by the order-m GMLS fit of the old ones; the boundary

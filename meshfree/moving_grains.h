@@ -35,12 +35,35 @@ template <int dim> struct MovingCloudSettings {
   double boundary_stencil_factor = 3;  // one-sided stencils: this many x the monomials (>= k)
   double stencil_factor = 1;           // pore-node stencils: this many x stencil_size(dim, m)
   double regeneration_distance = 0.25; // in units of h
+  // Cloud check (unsteady Stokes with the direct solver only; docs/meshfree.md §7b): a cloud
+  // whose step map at the current dt has a growing mode is not used. After each generation a
+  // random perturbation of the homogeneous problem is run for check_steps BDF steps
+  // (VmsFlow::perturbation_growth); if its |u|_2 grew over the last check_window of them by more
+  // than check_max_growth, the cloud is generated again with the next lattice jitter seed
+  // (cloud.seed + 1, + 2, ...: a deterministic, slightly different lattice around the same
+  // grains), at most check_tries clouds in all; if none passes, the one with the least growth is
+  // used and counted as unresolved. 0 tries: no check (the rule before).
+  int check_tries = 0;
+  int check_steps = 60;
+  int check_window = 20;
+  double check_max_growth = 1.0;
+};
+
+// What the cloud checks found (MovingCloudSettings::check_tries).
+struct CloudCheckCounts {
+  int checked = 0;    // clouds generated and checked
+  int rejected = 0;   // of them, found growing (a generation with another seed followed)
+  int unresolved = 0; // generations where every try grew (the least growing cloud was used)
+  double largest_accepted_growth = 0;
+  std::vector<double> last_growths; // of the tries of the last checked generation, in order
 };
 
 template <int dim> class MovingGrainFlow {
 public:
+  // cloud_seed >= 0 (a restart): the first cloud is generated with this lattice seed and not
+  // checked, as the checkpointed run had it (State::cloud_seed)
   MovingGrainFlow(const MovingCloudSettings<dim>& settings, const FlowSettings& flow,
-                  const std::vector<Grain<dim>>& grains);
+                  const std::vector<Grain<dim>>& grains, long long cloud_seed = -1);
 
   // New positions and rigid-body velocities of the grains (same order and number as at
   // construction); regenerates the cloud when the rule above says so. Returns true if it did.
@@ -60,6 +83,9 @@ public:
   const NodeCloud<dim>& cloud() const { return *cloud_; }
   const std::vector<Grain<dim>>& grains() const { return grains_; }
   int regenerations() const { return regenerations_; }
+  const CloudCheckCounts& cloud_checks() const { return checks_; }
+  // the lattice jitter seed of the current cloud (cloud.seed unless a check rejected it)
+  unsigned cloud_seed() const { return cloud_->settings.seed; }
   // Largest displacement of a grain since the last generation (minimum image), m.
   double displacement_since_generation() const;
   // Wall time of the regenerations (nodes, stencils, operators, carrying the fields), s.
@@ -78,13 +104,14 @@ public:
     Eigen::VectorXd p;
     double time = 0;
     int steps = 0, regenerations = 0;
+    long long cloud_seed = -1; // the current cloud's lattice seed (-1: unknown, cloud.seed)
   };
   const std::vector<Grain<dim>>& generated_at() const { return generated_at_; }
   State state() const;
   void restore(const State& s);
 
 private:
-  void generate();
+  void generate(long long forced_seed = -1);
 
   MovingCloudSettings<dim> settings_;
   FlowSettings flow_settings_;
@@ -93,6 +120,7 @@ private:
   std::unique_ptr<DifferentialOperators<dim>> ops_;
   std::unique_ptr<VmsFlow<dim>> flow_;
   int regenerations_ = 0;
+  CloudCheckCounts checks_;
   double regeneration_seconds_ = 0, flow_seconds_ = 0;
 };
 

@@ -70,6 +70,19 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "classic tau, with which the dense bed has a slowly growing mode at every "
                     "dt_air <= 5e-6 s under BDF2; docs/meshfree.md §7b: at 6/d the floor must lie "
                     "in about 0.030-0.043, and BDF2 steps below 0.27 x the floor are unstable)");
+  prm.declare_entry("layer separation", "0.5", Double(0, 1),
+                    "layer nodes (at R + h/2) of different grains keep this many h apart: in a "
+                    "throat whose surfaces are 1-1.5 h apart the earlier grain's layer is kept, "
+                    "the other's nodes within this distance of it are dropped (0: both layers "
+                    "kept, the rule before, with which a regenerated cloud of the moving bed "
+                    "grows a mode on such throats; docs/meshfree.md §7b)");
+  prm.declare_entry("cloud check tries", "4", Integer(0, 100),
+                    "Stokes: every generated node cloud is checked for a growing mode of the air "
+                    "step (a random perturbation of the undriven air over 60 steps of the current "
+                    "air step must not grow over the last 20); a cloud that fails is generated "
+                    "again with the next lattice jitter seed, at most this many clouds, else the "
+                    "least growing one is used (run.json counts them; 0: no check; "
+                    "docs/meshfree.md §7b)");
   prm.declare_entry("model", "navier stokes", Selection("navier stokes|stokes"),
                     "flow equations of the air");
   prm.declare_entry("density", "1.2", Double(1e-3, 1e4), "air density [kg/m^3] (Table II)");
@@ -125,6 +138,8 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.flow.dt = s.assembly.max_air_dt;
   s.assembly.max_courant = prm.get_double("max Courant number");
   s.assembly.cloud.regeneration_distance = prm.get_double("regeneration distance");
+  s.assembly.cloud.cloud.layer_separation = prm.get_double("layer separation");
+  s.assembly.cloud.check_tries = int(prm.get_integer("cloud check tries"));
   s.assembly.flow.model =
       prm.get("model") == "stokes" ? FlowModel::stokes : FlowModel::navier_stokes;
   s.assembly.flow.wall_pressure_order = int(prm.get_integer("surface pressure order"));
@@ -142,6 +157,18 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.flow.tau_dt_floor = tau_floor * s.assembly.cloud.cloud.spacing *
                                  s.assembly.cloud.cloud.spacing * s.assembly.flow.density /
                                  s.assembly.flow.viscosity;
+  // BDF2 steps below 0.27 x the floor are unstable (vms_flow.h): a largest air step there makes
+  // every step unstable, which is decided here; a step that adapts below it later is warned about
+  // by the run (scene_run.cc)
+  const double min_dt = bdf2_min_step_over_tau_floor * s.assembly.flow.tau_dt_floor;
+  if (s.assembly.flow.tau_dt_floor > 0 && s.assembly.max_air_dt < min_dt)
+    throw InputError(file, "Air/time step", std::to_string(s.assembly.max_air_dt),
+                     ">= " + std::to_string(min_dt) +
+                         " s = " + std::to_string(bdf2_min_step_over_tau_floor) +
+                         " x Air/tau time step floor (" + std::to_string(tau_floor) +
+                         " h^2/nu = " + std::to_string(s.assembly.flow.tau_dt_floor) +
+                         " s at this spacing; BDF2 is unstable below, docs/meshfree.md §7b), or "
+                         "Air/tau time step floor = 0");
   prm.enter_subsection("Run");
   s.end_time = prm.get_double("end time");
   s.max_air_steps = prm.get_integer("max air steps");

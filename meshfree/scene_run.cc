@@ -401,6 +401,13 @@ int run_scene(const CommandLine& cl) {
   ProgressDisplay progress(!cl.quiet && ProgressDisplay::stderr_is_terminal(),
                            std::min(max_steps, steps_estimate));
   std::string stop = "end time reached";
+  // air steps taken below the tau floor's stable range (BDF2 unstable there, vms_flow.h)
+  long long below_floor_steps = 0;
+  int rejected_seen = assembly.air().cloud_checks().rejected,
+      unresolved_seen = assembly.air().cloud_checks().unresolved;
+  double below_floor_first = -1;
+  const double floor_min_dt =
+      bdf2_min_step_over_tau_floor * p.assembly.flow.tau_dt_floor; // 0: no floor
   const Stopwatch loop;
   while (dem.time - t0 < p.end_time * (1 - 1e-12)) {
     if (assembly.air_steps() >= max_steps) {
@@ -423,6 +430,26 @@ int run_scene(const CommandLine& cl) {
       std::cerr << "airgrain-meshfree: numerical instability: " << e.what() << "\n";
       stop = std::string("numerical instability: ") + e.what();
       break;
+    }
+    if (const CloudCheckCounts& cc = assembly.air().cloud_checks(); cc.rejected > rejected_seen) {
+      progress.finish();
+      std::cerr << "airgrain-meshfree: at t = " << dem.time - t0 << " s (air step "
+                << assembly.air_steps() << ") " << cc.rejected - rejected_seen
+                << " regenerated cloud(s) had a growing mode; using lattice seed "
+                << assembly.air().cloud_seed()
+                << (cc.unresolved > unresolved_seen ? " (every try grew: the least growing)" : "")
+                << "\n";
+      rejected_seen = cc.rejected;
+      unresolved_seen = cc.unresolved;
+    }
+    if (r.below_tau_floor_range && below_floor_steps++ == 0) {
+      below_floor_first = dem.time - t0;
+      progress.finish();
+      std::cerr << "airgrain-meshfree: warning: at t = " << below_floor_first << " s the air step "
+                << r.dt_air << " s is below " << floor_min_dt
+                << " s = " << bdf2_min_step_over_tau_floor
+                << " x Air/tau time step floor, where BDF2 with the tau floor is unstable "
+                   "(docs/meshfree.md §7b); run.json counts these steps\n";
     }
     double top = 0;
     for (std::size_t i = 0; i < dem.particles.n_local(); ++i)
@@ -501,9 +528,29 @@ int run_scene(const CommandLine& cl) {
   j.value("dem_dt_s", ds.dt);
   j.value("air_steps", (long long)assembly.air_steps());
   j.value("regenerations", (long long)assembly.air().regenerations());
+  {
+    // the cloud checks of this run's generations (moving_grains.h; a restart counts its own)
+    const CloudCheckCounts& cc = assembly.air().cloud_checks();
+    j.begin_object("cloud_checks");
+    j.value("tries_allowed", (long long)p.assembly.cloud.check_tries);
+    j.value("clouds_checked", (long long)cc.checked);
+    j.value("clouds_rejected", (long long)cc.rejected);
+    j.value("generations_unresolved", (long long)cc.unresolved);
+    j.value("largest_accepted_growth", cc.largest_accepted_growth);
+    j.value("current_cloud_seed", (long long)assembly.air().cloud_seed());
+    j.end_object();
+  }
   j.value("simulated_time_s", simulated);
   j.value("end_time_s", p.end_time);
   j.value("wall_seconds_per_air_step", per_air_step);
+  if (floor_min_dt > 0) {
+    // BDF2 with the tau floor is unstable for air steps below floor_min_dt (vms_flow.h)
+    j.begin_object("tau_floor_stable_range");
+    j.value("min_air_dt_s", floor_min_dt);
+    j.value("air_steps_below", below_floor_steps);
+    if (below_floor_steps > 0) j.value("first_time_below_s", below_floor_first);
+    j.end_object();
+  }
   j.value("estimated_wall_seconds_to_end_time", to_end);
   for (int k = 0; k < 2; ++k) {
     const ChainStatistics& c = k == 0 ? start : end;

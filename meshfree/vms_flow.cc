@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <Eigen/IterativeLinearSolvers>
@@ -235,14 +237,14 @@ template <int dim> int VmsFlow<dim>::advance() {
   const auto u_n = u;
   const bool linear = s.model == FlowModel::stokes;
   const bool keep_lu = linear && s.solver == LinearSolver::direct;
-  const bool lu_valid = keep_lu && stokes_lu_ && stokes_lu_beta0_ == beta0 && stokes_lu_dt_ == s.dt;
+  const int slot = beta0 == 1 ? 0 : 1;
+  const bool lu_valid = keep_lu && stokes_lu_[slot] && stokes_lu_dt_[slot] == s.dt;
   if (keep_lu && !lu_valid) {
-    stokes_lu_ = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
-    stokes_lu_beta0_ = beta0;
-    stokes_lu_dt_ = s.dt;
+    stokes_lu_[slot] = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
+    stokes_lu_dt_[slot] = s.dt;
   }
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> local_lu;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& lu = keep_lu ? *stokes_lu_ : local_lu;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& lu = keep_lu ? *stokes_lu_[slot] : local_lu;
   Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> krylov;
   std::unique_ptr<TrilinosKrylov> trilinos;
   if (s.solver == LinearSolver::trilinos_ilu || s.solver == LinearSolver::trilinos_amg)
@@ -250,7 +252,7 @@ template <int dim> int VmsFlow<dim>::advance() {
                                                     ? TrilinosPreconditioner::ilu
                                                     : TrilinosPreconditioner::amg);
   Eigen::SparseMatrix<double> local_matrix;
-  Eigen::SparseMatrix<double>& a_mat = keep_lu ? stokes_matrix_ : local_matrix;
+  Eigen::SparseMatrix<double>& a_mat = keep_lu ? stokes_matrix_[slot] : local_matrix;
   Eigen::VectorXd b, x = Eigen::VectorXd::Zero(n * nf + (mean_zero_ ? 1 : 0));
   int used = -1;
   for (int it = 0; it < s.max_iterations; ++it) {
@@ -319,6 +321,73 @@ template <int dim> int VmsFlow<dim>::advance() {
   }
   ++steps;
   return used;
+}
+
+template <int dim> Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& VmsFlow<dim>::stokes_lu(int k) {
+  if (stokes_lu_[k] && stokes_lu_dt_[k] == settings_.dt) return *stokes_lu_[k];
+  // update_fine_scale sets tau for this beta0 (and u', r_h: put back, the state is not changed)
+  const double beta0 = k == 0 ? 1.0 : 1.5;
+  const Eigen::VectorXd tau_kept = tau;
+  const auto fine_kept = fine_scale, residual_kept = residual_;
+  std::array<Eigen::VectorXd, dim> zero;
+  for (int c = 0; c < dim; ++c)
+    zero[c] = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(cloud_.size()));
+  Eigen::VectorXd unused;
+  update_fine_scale(zero, beta0);
+  assemble(zero, beta0, stokes_matrix_[k], unused);
+  tau = tau_kept;
+  fine_scale = fine_kept;
+  residual_ = residual_kept;
+  stokes_lu_[k] = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
+  stokes_lu_[k]->analyzePattern(stokes_matrix_[k]);
+  stokes_lu_[k]->factorize(stokes_matrix_[k]);
+  if (stokes_lu_[k]->info() != Eigen::Success)
+    throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
+  stokes_lu_dt_[k] = settings_.dt;
+  return *stokes_lu_[k];
+}
+
+template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int window, unsigned seed) {
+  const auto& s = settings_;
+  if (s.model != FlowModel::stokes || !(s.dt > 0) || s.solver != LinearSolver::direct)
+    throw std::logic_error("VmsFlow::perturbation_growth: unsteady Stokes, direct solver only");
+  if (!(window > 0 && window < steps))
+    throw std::logic_error("VmsFlow::perturbation_growth: need 0 < window < steps");
+  const int n = static_cast<int>(cloud_.size()), nf = dim + 1;
+  // the step matrices of BDF1 and BDF2 (for Stokes they depend on dt and beta0 only, tau too),
+  // factorized into the slots that the next advance() steps use
+  std::array<Eigen::VectorXd, dim> zero;
+  for (int c = 0; c < dim; ++c) zero[c] = Eigen::VectorXd::Zero(n);
+  const auto& lu1 = stokes_lu(0);
+  const auto& lu2 = stokes_lu(1);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::array<Eigen::VectorXd, dim> un = zero, uold = zero;
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < dim; ++c)
+      if (cloud_.kind[i] == NodeKind::pore) un[c][i] = normal(rng);
+  std::vector<double> norms;
+  const double scale = s.density / s.dt;
+  for (int k = 0; k < steps; ++k) {
+    // homogeneous right-hand side: rho/dt times the BDF history at the pore momentum rows, zero
+    // boundary velocities, pressures and body force
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(stokes_matrix_[0].rows());
+    for (int i = 0; i < n; ++i)
+      if (cloud_.kind[i] == NodeKind::pore)
+        for (int c = 0; c < dim; ++c)
+          b[i * nf + c] = scale * (k == 0 ? un[c][i] : 2 * un[c][i] - 0.5 * uold[c][i]);
+    const Eigen::VectorXd x =
+        k == 0 ? Eigen::VectorXd(lu1.solve(b)) : Eigen::VectorXd(lu2.solve(b));
+    uold = un;
+    double n2 = 0;
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < dim; ++c) {
+        un[c][i] = x[i * nf + c];
+        if (cloud_.kind[i] == NodeKind::pore) n2 += un[c][i] * un[c][i];
+      }
+    norms.push_back(std::sqrt(n2));
+  }
+  return norms[steps - 1] / norms[steps - 1 - window];
 }
 
 template class VmsFlow<2>;

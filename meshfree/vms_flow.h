@@ -88,11 +88,23 @@ struct FlowSettings {
   // x1.6 per BDF2 step); order 1 (linear) removes it (docs/meshfree.md §7b)
   int wall_pressure_order = 0;
   PressureLevel pressure_level = PressureLevel::pinned_node;
-  // steady Navier-Stokes: Picard iterations before Newton's (-1: Picard only). Newton adds the
-  // derivative of the advection, rho (du.grad) u_k, with u' and tau frozen at the iterate
-  // (docs/meshfree.md §5b: 6 iterations instead of 20 at Re 5, and converged at Re 10.7)
+  // Navier-Stokes: Picard iterations before Newton's in every advance() (-1: Picard only). It
+  // acts in the steady solve (dt = 0) and in each unsteady BDF step alike (the nonlinear
+  // iterations of a step restart at 0: its first newton_after iterations are Picard), e.g. the
+  // BDF2 pseudo-time march of periodic_cell.h with newton_after >= 0; Stokes ignores it. Newton
+  // adds the derivative of the advection, rho (du.grad) u_k, with u' and tau frozen at the
+  // iterate (docs/meshfree.md §5b: 6 iterations instead of 20 at Re 5 in the steady solve, and
+  // converged at Re 10.7; in unsteady steps not measured)
   int newton_after = -1;
 };
+
+// BDF2 with the tau floor: below the floor tau = floor / (2 beta0) = floor / 3, and the complex
+// pair lambda ~ (0.42 +- 1.8 i) / tau of the semi-discrete operator is damped only while
+// dt / tau >= 0.8 (docs/meshfree.md §7b, measured), i.e. dt >= 0.8 / 3 floor = 0.27 floor. Air
+// steps below this fraction of FlowSettings::tau_dt_floor are unstable (measured: floor 5e-6 s at
+// dt 1.13e-6 s grows x1.043 per step); the scene refuses a largest step below it and warns when
+// its adaptive step drops below it (meshfree/scene_parameters.cc, scene_run.cc).
+constexpr double bdf2_min_step_over_tau_floor = 0.27;
 
 template <int dim> class VmsFlow {
 public:
@@ -119,8 +131,19 @@ public:
   // e.g. a new density for a Reynolds-number sweep; takes effect at the next advance()
   void set_settings(const FlowSettings& s) {
     settings_ = s;
-    stokes_lu_.reset();
+    for (auto& lu : stokes_lu_) lu.reset();
   }
+  // Growth of a random perturbation of the homogeneous problem (no drive, grains at rest) under
+  // this flow's unsteady Stokes step map on this cloud: a random velocity at the pore nodes
+  // (std::mt19937(seed), standard normal), `steps` steps of dt (BDF1, then BDF2, as a run after a
+  // regeneration), returns |u|_2 (pore nodes) after the last step over |u|_2 `window` steps
+  // earlier. Below 1: every mode the window sees decays; a growing mode of the step map (largest
+  // |mu| > 1) makes it exceed 1 once steps - window steps have let the decaying part go.
+  // Costs two LU factorizations and `steps` solves; the flow's state is not changed. Stokes with
+  // the direct solver and dt > 0 only (std::logic_error otherwise). moving_grains.h uses it to
+  // check a regenerated cloud (docs/meshfree.md §7b).
+  double perturbation_growth(int steps, int window, unsigned seed);
+
   // The BDF2 history u^{n-1} (checkpoint and restart: with u, p, time, steps and it restored,
   // the next advance() is the one an uninterrupted run takes).
   const std::array<Eigen::VectorXd, dim>& previous_velocity() const { return u_old_; }
@@ -142,9 +165,13 @@ private:
   bool mean_zero_ = false; // PressureLevel::zero_mean with no pressure planes: one multiplier
   // Stokes with the direct solver: the matrix depends only on dt and beta0 (tau is fixed by them),
   // so its LU is kept while they stay; UMFPACK's solve reads the matrix again, so it is kept too
-  std::unique_ptr<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>> stokes_lu_;
-  Eigen::SparseMatrix<double> stokes_matrix_;
-  double stokes_lu_beta0_ = 0, stokes_lu_dt_ = 0;
+  // (one per BDF order: slot 0 BDF1, beta0 = 1; slot 1 BDF2, beta0 = 3/2; each valid for its dt),
+  // so that perturbation_growth's factorizations serve the steps after it
+  std::array<std::unique_ptr<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>, 2> stokes_lu_;
+  std::array<Eigen::SparseMatrix<double>, 2> stokes_matrix_;
+  std::array<double, 2> stokes_lu_dt_{0, 0};
+  // slot `k`'s LU for the current dt, assembled and factorized if it is not there (Stokes, direct)
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& stokes_lu(int k);
   // extrapolation rows of the wall pressure: pore neighbours and their weights
   std::vector<std::vector<std::pair<int, double>>> wall_extrapolation_;
 };

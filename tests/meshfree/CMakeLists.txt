@@ -7,6 +7,7 @@ airgrain_add_test(meshfree_finite_re_test validation SOURCES finite_re_test.cc L
 airgrain_add_test(meshfree_moving_grains_test validation SOURCES moving_grains_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_dense_bed_test validation SOURCES dense_bed_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_small_step_test validation SOURCES small_step_test.cc LIBS airgrain_meshfree)
+airgrain_add_test(meshfree_throat_test validation SOURCES throat_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_chain_scene_test validation SOURCES chain_scene_test.cc LIBS airgrain_core)
 target_compile_definitions(meshfree_chain_scene_test PRIVATE
   AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>"

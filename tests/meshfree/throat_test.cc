@@ -1,0 +1,91 @@
+// Narrow throats in the dense bed of the chain scene (issue #7, hard case "grains moving through
+// the cloud ... stay stable"; docs/meshfree.md §7b). The moving bed stopped at 1.66e-3 s: a
+// regenerated cloud's air step grew a complex mode (|mu| 1.27 per BDF2 step) on the layer nodes
+// (R + h/2) of grains facing each other across throats 1-1.5 h wide, where the two grains'
+// layers lie closer than h/2 to each other (node_cloud.h). The same mode is found in the settled
+// bed at rest for some lattice jitter seeds (measured: seeds 2 and 3 of 1-5 grow, x1.33 per
+// step). Two remedies, both used by the scene: the layer separation rule of node_cloud.h (one
+// layer per narrow throat) and the cloud check of moving_grains.h (another lattice seed when the
+// step map of a cloud grows).
+#include <chrono>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "meshfree/moving_grains.h"
+#include "tests/measured.h"
+#include "tests/meshfree/dense_bed.h"
+
+using namespace airgrain;
+using namespace airgrain::meshfree;
+using airgrain::meshfree::test_beds::Bed;
+using airgrain::meshfree::test_beds::settled_bed;
+
+namespace {
+
+// the scene's air (cases/meshfree_chain_scene_small.prm, scene_parameters.cc): unsteady Stokes
+// at dt_air = 4 DEM steps (4.5e-6 s), linear surface pressure, zero-mean pressure, tau floor
+// 0.0375 h^2/nu
+FlowSettings scene_air(const Bed& bed) {
+  const double h = bed.cloud.cloud.spacing;
+  FlowSettings fs;
+  fs.model = FlowModel::stokes;
+  fs.wall_pressure_order = 1;
+  fs.pressure_level = PressureLevel::zero_mean;
+  fs.dt = 4 * bed.dem_dt;
+  fs.tau_dt_floor = 0.0375 * h * h * fs.density / fs.viscosity;
+  return fs;
+}
+
+} // namespace
+
+// Lattice seed 3 of the settled bed. With both layers kept in the narrow throats (the old rule)
+// the cloud check finds the perturbation growing (measured x287 over 20 steps, x1.33 per step:
+// the mode of the moving bed's regenerated clouds), rejects the cloud and uses seed 4 (measured
+// x0.84); a restart given that seed builds the same cloud without checking. With one layer per
+// throat (layer separation h/2, the scene's default) seed 3 itself decays (measured x0.83).
+// 1 is the bound: a stable step map shrinks the perturbation; the window starts after 40 steps
+// so that the fast decaying part of the random start is gone, and the slow decaying modes leave
+// ~0.99 per step.
+TEST(NarrowThroats, OneLayerPerThroatOrTheCloudCheckRemoveTheGrowingMode) {
+  const Bed bed = settled_bed();
+  const FlowSettings fs = scene_air(bed);
+  MovingCloudSettings<2> ms = bed.cloud;
+  ms.cloud.seed = 3;
+  ms.cloud.layer_separation = 0; // the old rule
+  ms.check_tries = 4;
+  const MovingGrainFlow<2> checked(ms, fs, bed.grains);
+  const CloudCheckCounts& c = checked.cloud_checks();
+  ASSERT_EQ(c.last_growths.size(), 2u);
+  const double old_rule = c.last_growths[0];
+  std::printf("cloud check, both throat layers: %d checked, %d rejected, %d unresolved, seed %u; "
+              "growth over the last 20 of 60 steps: seed 3 x%.4g, seed 4 x%.4f\n",
+              c.checked, c.rejected, c.unresolved, checked.cloud_seed(), old_rule,
+              c.last_growths[1]);
+  airgrain::testing::report_measured(
+      "meshfree dense bed, lattice seed 3, both throat layers: perturbation growth over 20 steps",
+      old_rule, 287, 0.5, "the mode of the regenerated clouds (x1.33 per step)");
+  EXPECT_GT(old_rule, 1.0);
+  EXPECT_EQ(c.rejected, 1);
+  EXPECT_EQ(c.unresolved, 0);
+  EXPECT_EQ(checked.cloud_seed(), 4u);
+  EXPECT_LT(c.last_growths[1], 1.0);
+  EXPECT_EQ(c.largest_accepted_growth, c.last_growths[1]);
+  const MovingGrainFlow<2> restarted(ms, fs, bed.grains, checked.state().cloud_seed);
+  EXPECT_EQ(restarted.cloud_checks().checked, 0);
+  ASSERT_EQ(restarted.cloud().size(), checked.cloud().size());
+  for (std::size_t i = 0; i < checked.cloud().size(); ++i)
+    EXPECT_EQ((restarted.cloud().x[i] - checked.cloud().x[i]).norm(), 0.0);
+
+  // the layer rule: seed 3 passes the check at the first try
+  ms.cloud.layer_separation = 0.5;
+  const MovingGrainFlow<2> one_layer(ms, fs, bed.grains);
+  ASSERT_EQ(one_layer.cloud_checks().last_growths.size(), 1u);
+  const double new_rule = one_layer.cloud_checks().last_growths[0];
+  std::printf("one layer per narrow throat: seed 3 x%.4f\n", new_rule);
+  airgrain::testing::report_measured(
+      "meshfree dense bed, lattice seed 3, one layer per throat: growth over 20 steps", new_rule,
+      0.83, 0.1, "decaying");
+  EXPECT_LT(new_rule, 1.0);
+  EXPECT_EQ(one_layer.cloud_seed(), 3u);
+}
