@@ -12,7 +12,9 @@
 // BDF2 history of the old nodes is not carried: the step after a regeneration is BDF1, the ones
 // after it BDF2 again. With the default 0.25 h a surface node is never more than h/4 off the true
 // surface, well inside the h/2 node-free shell of node_cloud.h, so that no pore node ever lies
-// inside a grain.
+// inside a grain. Optionally (MovingCloudSettings::check_tries) every generated cloud is checked
+// for a growing mode of its air step and generated again with another lattice seed if it has
+// one (docs/meshfree.md §7b, "Narrow throats").
 #include <memory>
 #include <vector>
 

@@ -3,10 +3,10 @@
 // regenerated cloud's air step grew a complex mode (|mu| 1.27 per BDF2 step) on the layer nodes
 // (R + h/2) of grains facing each other across throats 1-1.5 h wide, where the two grains'
 // layers lie closer than h/2 to each other (node_cloud.h). The same mode is found in the settled
-// bed at rest for some lattice jitter seeds (measured: seeds 2 and 3 of 1-5 grow, x1.33 per
-// step). Two remedies, both used by the scene: the layer separation rule of node_cloud.h (one
-// layer per narrow throat) and the cloud check of moving_grains.h (another lattice seed when the
-// step map of a cloud grows).
+// bed at rest for some lattice jitter seeds (measured with a scratch driver: seeds 2 and 3 of
+// 1-8 grow x1.33 per step, seed 6 x1.7; with one layer per throat none of the eight). Two remedies,
+// both used by the scene: the layer separation rule of node_cloud.h (one layer per narrow throat)
+// and the cloud check of moving_grains.h (another lattice seed when the step map of a cloud grows).
 #include <chrono>
 #include <cstdio>
 
