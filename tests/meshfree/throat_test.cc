@@ -7,7 +7,6 @@
 // 1-8 grow x1.33 per step, seed 6 x1.7; with one layer per throat none of the eight). Two remedies,
 // both used by the scene: the layer separation rule of node_cloud.h (one layer per narrow throat)
 // and the cloud check of moving_grains.h (another lattice seed when the step map of a cloud grows).
-#include <chrono>
 #include <cstdio>
 
 #include <gtest/gtest.h>
