@@ -171,6 +171,9 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
                          "Air/tau time step floor = 0");
   prm.enter_subsection("Run");
   s.end_time = prm.get_double("end time");
+  // no air step (the set-up and the t = 0 analysis only): no cloud to protect, so no cloud check
+  // (it costs 60 air steps per cloud; with it, the 480-grain take of vibrated_bed_test took > 10 min)
+  if (!(s.end_time > 0)) s.assembly.cloud.check_tries = 0;
   s.max_air_steps = prm.get_integer("max air steps");
   s.wall_budget = prm.get_double("wall time budget");
   s.snapshot_interval = int(prm.get_integer("snapshot interval"));
