@@ -14,6 +14,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 } // namespace
 
 AirGrainAssembly::AirGrainAssembly(DemSystem& dem, const AssemblySettings& s)
+    : AirGrainAssembly(dem, s, nullptr) {}
+
+AirGrainAssembly::AirGrainAssembly(DemSystem& dem, const AssemblySettings& s,
+                                   const AirCheckpoint& from)
+    : AirGrainAssembly(dem, s, &from) {}
+
+AirGrainAssembly::AirGrainAssembly(DemSystem& dem, const AssemblySettings& s,
+                                   const AirCheckpoint* from)
     : dem_(dem), settings_(s) {
   const std::size_t n = dem.particles.n_local();
   radius_by_id_.assign(n, 0.0);
@@ -44,7 +52,10 @@ AirGrainAssembly::AirGrainAssembly(DemSystem& dem, const AssemblySettings& s)
   k_ = std::max(1, int(std::lround(dt_air_ / dem.settings.dt)));
   dt_air_ = k_ * dem.settings.dt;
   settings_.flow.dt = dt_air_;
-  air_ = std::make_unique<MovingGrainFlow<2>>(settings_.cloud, settings_.flow, gather());
+  if (from)
+    restore(*from);
+  else
+    air_ = std::make_unique<MovingGrainFlow<2>>(settings_.cloud, settings_.flow, gather());
 }
 
 void add_gauzes(DemSystem& dem, const AssemblySettings& s) {

@@ -77,6 +77,11 @@ public:
   // `dem` holds the grains (ids 0..n-1, y = 0), its walls and periodicity; the two gauzes are
   // added here. The DEM time step must be set already.
   AirGrainAssembly(DemSystem& dem, const AssemblySettings& s);
+  // A restart: the same set-up, but the air is built from the checkpoint only (restore() below),
+  // not first around the current grains as well, so that no cloud is generated and checked
+  // (MovingCloudSettings::check_tries) only to be replaced. Throws std::invalid_argument when the
+  // checkpoint's fields do not fit its cloud.
+  AirGrainAssembly(DemSystem& dem, const AssemblySettings& s, const AirCheckpoint& from);
 
   // One air step and the DEM steps it covers.
   AirStepReport step();
@@ -99,6 +104,8 @@ public:
   double loads_seconds() const { return loads_seconds_; }
 
 private:
+  // from == nullptr: a new cloud around the current grains; else restore(*from)
+  AirGrainAssembly(DemSystem& dem, const AssemblySettings& s, const AirCheckpoint* from);
   std::vector<Grain<2>> gather() const;
   void apply_loads();
   void set_air_dt(double dt);

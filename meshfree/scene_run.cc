@@ -242,6 +242,7 @@ int run_scene(const CommandLine& cl) {
     return InputError(checkpoint_file, "checkpoint", e.what(),
                       "a checkpoint of this scene (same grains, cloud and air parameters)");
   };
+  AirCheckpoint air_checkpoint; // a restart's air state, read with the DEM's
   if (restart) {
     try {
       Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
@@ -253,6 +254,7 @@ int run_scene(const CommandLine& cl) {
       as.floor = gauze;
       add_gauzes(dem, as); // the checkpoint's wall contacts refer to them
       read_checkpoint_state(f, dem);
+      air_checkpoint = read_air_checkpoint(f);
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {
@@ -288,17 +290,18 @@ int run_scene(const CommandLine& cl) {
   as.cloud.cloud.box = Point<2>(p.bed.width, height);
   as.floor = gauze;
   as.keep_dem_forces = restart;
-  AirGrainAssembly assembly(dem, as);
-  if (restart) {
+  // a restart builds the air from the checkpoint only (its cloud and seed, unchecked)
+  auto make_assembly = [&]() {
+    if (!restart) return AirGrainAssembly(dem, as);
     TimerTable::Scope s(timers, t_out);
     try {
-      Hdf5File f(checkpoint_file, Hdf5File::Mode::read);
-      assembly.restore(read_air_checkpoint(f));
+      return AirGrainAssembly(dem, as, air_checkpoint);
     } catch (const std::exception& e) {
       throw checkpoint_error(e);
     }
-    write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
-  }
+  };
+  AirGrainAssembly assembly = make_assembly();
+  if (restart) write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
   install_interrupt_handlers();
   double weight = 0;
   for (std::size_t i = 0; i < dem.particles.n_local(); ++i) weight += dem.particles.mass[i] * 9.81;

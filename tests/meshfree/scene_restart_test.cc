@@ -2,8 +2,8 @@
 // after 2 air steps and continued with --restart to 4 writes the same series and the same grain
 // positions, bit for bit, as one run of 4 air steps (the DEM's state with its forces and contact
 // histories, the cloud regenerated around the same grains, u, p, u' and the BDF2 history are all
-// restored), with Navier-Stokes air; a checkpoint of another cloud, a directory without
-// checkpoints and the study mode exit with 2 and change nothing.
+// restored), with Navier-Stokes and with Stokes air (checked clouds); a checkpoint of another
+// cloud, a directory without checkpoints and the study mode exit with 2 and change nothing.
 #include <unistd.h>
 
 #include <algorithm>
@@ -101,14 +101,17 @@ void expect_bit_identical_restart(const fs::path& tmp, const std::string& model)
 } // namespace
 
 TEST(MeshfreeSceneRestart, ARestartedRunIsBitIdenticalToAnUninterruptedOne) {
-  // Navier-Stokes (the default): its state includes the fine scales u' (Stokes has a subset)
-  for (const std::string model : {"navier stokes"}) {
+  // Navier-Stokes (the default): its state includes the fine scales u' (Stokes has a subset);
+  // Stokes (the small case's model): its clouds are checked (Air/cloud check tries), and the
+  // restart builds the checkpoint's cloud from its seed, unchecked, without a cloud of its own
+  for (const std::string model : {"navier stokes", "stokes"}) {
     const fs::path tmp =
         fs::temp_directory_path() / ("airgrain_mf_rs_" + std::to_string(::getpid()));
     fs::remove_all(tmp);
     expect_bit_identical_restart(tmp, model);
-    {
-      // bad input: a checkpoint of another cloud (exit 2, parameters.prm and the snapshots kept)
+    if (model == "navier stokes") {
+      // bad input (once): a checkpoint of another cloud (exit 2, parameters.prm and the
+      // snapshots kept)
       const std::string before = read(tmp / "split/parameters.prm");
       const auto files_before = snapshot_names(tmp / "split");
       EXPECT_EQ(run("--restart " + (tmp / "split").string() +
