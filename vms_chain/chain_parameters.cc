@@ -121,6 +121,13 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("stabilization", "supg", Patterns::Selection("supg|none"),
                     "Time-dependent Navier-Stokes: the residual-based streamline-upwind "
                     "Petrov-Galerkin term (vms_chain/cross_flow.h) or the plain Galerkin form");
+  prm.declare_entry("backflow stabilization", "1", Patterns::Double(0, 10),
+                    "beta of the outlet backflow stabilization (Navier-Stokes; Esmaily-Moghadam "
+                    "et al. 2011): (beta rho/2) |min(u.n, 0)| u.v on the traction-free outlet "
+                    "where air re-enters; energy-stable for beta >= 1, 0 switches it off");
+  prm.declare_entry("blow-up speed", "20", Patterns::Double(0),
+                    "Time-dependent Navier-Stokes: the run stops as unstable (exit 3) when max "
+                    "|u| exceeds this many Bernoulli speeds sqrt(2 Delta p / rho); 0: never");
   prm.declare_entry("load in time", "mean", Patterns::Selection("mean|history"),
                     "Time-dependent solve: the breakage stage is loaded by the bead forces' mean "
                     "over the averaging window (constant), or by their history from t = 0 (the "
@@ -362,6 +369,8 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     c.average_from = prm.get_double("average from");
     c.supg = prm.get("stabilization") == "supg";
     c.start_from_stokes = prm.get("initial state") == "stokes";
+    c.backflow_stabilization = prm.get_double("backflow stabilization");
+    c.blow_up_speed = prm.get_double("blow-up speed");
     cross_flow_load_in_time = prm.get("load in time") == "history";
     if (air_load == AirLoadModel::cross_flow && cross_flow_load_in_time &&
         c.time_scheme != CrossFlowTimeScheme::bdf2)

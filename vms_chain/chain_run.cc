@@ -325,6 +325,8 @@ int ChainRun::run_chain_study() {
     figure("cross_flow_mesh_seconds", fr.mesh_seconds);
     figure("cross_flow_wall_seconds", fr.wall_seconds);
     if (!fr.converged) {
+      // the steps marched so far tell where it went wrong
+      write_cross_flow_history(fr, dir_->file(""));
       write_manifest();
       std::cerr << "airgrain-chain: the air cross flow did not converge: " << fr.message << "\n";
       return exit_numerical_instability;
@@ -379,7 +381,8 @@ int ChainRun::run_chain_study() {
     } else {
       const CrossFlowSample& last = fr.history.back();
       figure("cross_flow_force_balance",
-             (last.bead_force_y + last.wall_force_y + last.convective_flux + last.inertia_y) /
+             (last.bead_force_y + last.wall_force_y + last.convective_flux + last.inertia_y +
+              last.outlet_backflow_y) /
                  (p_.dynamics.pressure_difference * fr.inlet_area));
       figure("cross_flow_time_steps", fr.time_steps);
       figure("cross_flow_averaged_steps", fr.averaged_steps);
@@ -387,6 +390,7 @@ int ChainRun::run_chain_study() {
       figure("cross_flow_end_time_s", last.time);
       figure("cross_flow_last_step_bead_force_y_N", last.bead_force_y);
       figure("cross_flow_last_step_inertia_y_N", last.inertia_y);
+      figure("cross_flow_last_step_outlet_backflow_y_N", last.outlet_backflow_y);
     }
     figure("cross_flow_rate_m3_per_s", fr.flow_rate);
     figure("cross_flow_mean_velocity_m_per_s", fr.mean_outlet_velocity);

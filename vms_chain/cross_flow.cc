@@ -107,7 +107,16 @@ struct CrossFlow::Impl {
   BlockVec advection, history; // w and h of the current time step
   double last_courant = 0;
   std::vector<int> dof_owner; // find_dof_owners()
-  double amg_alpha = 0;       // the BDF coefficient of the matrix the AMG was built from
+  // the velocity shape functions' second derivatives (SUPG), at one point of the cell
+  mutable FEValues<3> hessian_values{mapping, fe, QGaussSimplex<3>(1), update_hessians};
+  // The cell systems of the cells with a bead or wall dof, kept by a time step's assembly for its
+  // reactions (forces()): slot of an active cell (-1: none), the kept k and f; valid while
+  // `current` is the linearization they were assembled with.
+  std::vector<int> reaction_slot;
+  std::vector<FullMatrix<double>> kept_k;
+  std::vector<Vector<double>> kept_f;
+  bool kept_valid = false;
+  double amg_alpha = 0; // the BDF coefficient of the matrix the AMG was built from
   BlockVec solution, rhs;
   std::vector<IndexSet> partition;
   CrossFlowResult result;
@@ -212,6 +221,7 @@ struct CrossFlow::Impl {
     std::vector<Tensor<1, 3>> wq(nq), hq(nq), g(nd);
     std::vector<Tensor<2, 3>> gwq(nq);
     std::vector<double> v(nd), wg(nd);
+    std::vector<Tensor<2, 3>> hess(nd); // SUPG: second derivatives of the velocity shape functions
     if (w) fv[vel].get_function_values(*w, wq);
     if (w && newton) fv[vel].get_function_gradients(*w, gwq);
     if (unsteady) fv[vel].get_function_values(*lin.history, hq);
@@ -220,6 +230,12 @@ struct CrossFlow::Impl {
     const double hk = cell_length(cell->measure()), nu = mu / rho;
     std::vector<unsigned> comp(nd);
     for (unsigned i = 0; i < nd; ++i) comp[i] = fe.system_to_component_index(i).first;
+    // P2 on an affine (P1-mapped) cell: the second derivatives are constant, one point suffices
+    if (supg) {
+      hessian_values.reinit(cell);
+      for (unsigned i = 0; i < nd; ++i)
+        if (comp[i] < 3) hess[i] = hessian_values.shape_hessian_component(i, 0, comp[i]);
+    }
     for (unsigned iq = 0; iq < nq; ++iq) {
       for (unsigned i = 0; i < nd; ++i) {
         v[i] = fv.shape_value_component(i, iq, comp[i]);
@@ -259,6 +275,8 @@ struct CrossFlow::Impl {
             if (supg) a += tau * wg[i] * g[j][c];
           } else {
             a = mu * g[i][d] * g[j][c];
+            // SUPG's viscous residual, -mu (Δ(phi_j e_d) + ∇ div(phi_j e_d)) in component c
+            if (supg) a -= tau * wg[i] * mu * ((c == d ? trace(hess[j]) : 0.0) + hess[j][c][d]);
             if (c == d) {
               a += mu * (g[i] * g[j]);
               double m = 0; // rho (alpha phi_j + (w·∇)phi_j), tested with phi_i and tau (w·∇)phi_i
@@ -272,15 +290,36 @@ struct CrossFlow::Impl {
         }
       }
     }
-    const double load = lin.load;
-    if (s.drive == CrossFlowDrive::pressure_drop && cell->at_boundary())
-      for (const unsigned fi : cell->face_indices())
-        if (cell->face(fi)->at_boundary() && cell->face(fi)->boundary_id() == cross_flow_inlet) {
-          ffv.reinit(cell, fi);
-          for (unsigned iq = 0; iq < ffv.n_quadrature_points; ++iq)
-            for (unsigned i = 0; i < nd; ++i)
-              f(i) += load * s.inlet_pressure * ffv[vel].value(i, iq)[1] * ffv.JxW(iq);
+    if (!cell->at_boundary()) return;
+    const double load = lin.load, beta = s.backflow_stabilization;
+    std::vector<Tensor<1, 3>> wf(ffv.n_quadrature_points);
+    for (const unsigned fi : cell->face_indices()) {
+      if (!cell->face(fi)->at_boundary()) continue;
+      const unsigned id = cell->face(fi)->boundary_id();
+      if (id == cross_flow_inlet && s.drive == CrossFlowDrive::pressure_drop) {
+        ffv.reinit(cell, fi);
+        for (unsigned iq = 0; iq < ffv.n_quadrature_points; ++iq)
+          for (unsigned i = 0; i < nd; ++i)
+            f(i) += load * s.inlet_pressure * ffv[vel].value(i, iq)[1] * ffv.JxW(iq);
+      } else if (id == cross_flow_outlet && w && beta > 0) {
+        // backflow stabilization (header): (beta rho / 2) |min(w·n, 0)| u·v on the outlet
+        ffv.reinit(cell, fi);
+        ffv[vel].get_function_values(*w, wf);
+        for (unsigned iq = 0; iq < ffv.n_quadrature_points; ++iq) {
+          const double wn = wf[iq] * ffv.normal_vector(iq);
+          if (wn >= 0) continue;
+          const double coef = -0.5 * beta * rho * wn * ffv.JxW(iq);
+          for (unsigned i = 0; i < nd; ++i) {
+            const unsigned c = comp[i];
+            if (c == 3) continue;
+            const double vi = ffv.shape_value_component(i, iq, c);
+            if (vi == 0) continue;
+            for (unsigned j = 0; j < nd; ++j)
+              if (comp[j] == c) k(i, j) += coef * vi * ffv.shape_value_component(j, iq, c);
+          }
         }
+      }
+    }
   }
 
   // L_p: ∫ ∇q_i·∇q_j dV with p = 0 on the traction boundaries (the Cahouet–Chabard Schur part).
@@ -338,14 +377,23 @@ struct CrossFlow::Impl {
     const QGaussSimplex<3> quad(3);
     const QGaussSimplex<2> fquad(3);
     FEValues<3> fv(mapping, fe, quad, update_values | update_gradients | update_JxW_values);
-    FEFaceValues<3> ffv(mapping, fe, fquad, update_values | update_JxW_values);
+    FEFaceValues<3> ffv(mapping, fe, fquad,
+                        update_values | update_JxW_values | update_normal_vectors);
     const unsigned nd = fe.n_dofs_per_cell();
     FullMatrix<double> k(nd, nd), mp(nd, nd);
     Vector<double> f(nd);
     std::vector<types::global_dof_index> idx(nd);
+    // a time step keeps the cell systems its reactions need (the steady solve's reactions use
+    // the Picard form about the converged u, a different system)
+    kept_valid = lin.history != nullptr;
+    if (kept_valid && reaction_slot.empty()) find_reaction_cells();
     for (const auto& cell : dof.active_cell_iterators()) {
       cell_system(cell, fv, ffv, lin, k, f, with_mass ? &mp : nullptr);
       cell->get_dof_indices(idx);
+      if (kept_valid && reaction_slot[cell->active_cell_index()] >= 0) {
+        const int slot = reaction_slot[cell->active_cell_index()];
+        kept_k[slot] = k, kept_f[slot] = f;
+      }
       constraints.distribute_local_to_global(k, f, idx, matrix, rhs);
       if (with_mass) constraints.distribute_local_to_global(mp, idx, mass);
     }
@@ -421,6 +469,23 @@ struct CrossFlow::Impl {
     mark({types::boundary_id(cross_flow_side_wall), types::boundary_id(cross_flow_end_wall)}, -1);
   }
 
+  // The cells with a bead or wall velocity dof (their reactions) and storage for their systems.
+  void find_reaction_cells() {
+    if (dof_owner.empty()) find_dof_owners();
+    reaction_slot.assign(tria.n_active_cells(), -1);
+    std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+    int n = 0;
+    for (const auto& cell : dof.active_cell_iterators()) {
+      cell->get_dof_indices(idx);
+      bool touches = false;
+      for (const auto i : idx) touches = touches || dof_owner[i] != -2;
+      if (touches) reaction_slot[cell->active_cell_index()] = n++;
+    }
+    const unsigned nd = fe.n_dofs_per_cell();
+    kept_k.assign(n, FullMatrix<double>(nd, nd));
+    kept_f.assign(n, Vector<double>(nd));
+  }
+
   void forces() {
     const unsigned nb = n_beads();
     result.bead_force.assign(nb, CrossFlowForce{});
@@ -442,6 +507,8 @@ struct CrossFlow::Impl {
     std::vector<Tensor<2, 3>> gv(quad.size());
     std::vector<SymmetricTensor<2, 3>> eq(fquad.size());
     std::vector<double> pq(fquad.size());
+    std::vector<Tensor<1, 3>> wq(fquad.size());
+    result.outlet_backflow = 0;
     result.max_velocity = 0, result.convective_flux = 0, result.flow_rate = 0,
     result.inlet_area = 0, result.inertia = 0;
     double courant = 0;
@@ -467,11 +534,13 @@ struct CrossFlow::Impl {
       bool touches = false;
       for (const auto i : idx) touches = touches || dof_owner[i] != -2;
       if (touches) {
-        // consistent reaction: F = -R(u, p; e_k phi), R = K x - f (unconstrained cell system)
-        cell_system(cell, fv, ffv, lin, k, f, nullptr);
+        // consistent reaction: F = -R(u, p; e_k phi), R = K x - f (unconstrained cell system,
+        // kept from the assembly of a time step)
+        const int slot = kept_valid ? reaction_slot[cell->active_cell_index()] : -1;
+        if (slot < 0) cell_system(cell, fv, ffv, lin, k, f, nullptr);
         for (unsigned i = 0; i < nd; ++i) x(i) = solution(idx[i]);
-        k.vmult(r, x);
-        r -= f;
+        (slot < 0 ? k : kept_k[slot]).vmult(r, x);
+        r -= slot < 0 ? f : kept_f[slot];
         for (unsigned i = 0; i < nd; ++i) {
           const int owner = dof_owner[idx[i]];
           const unsigned comp = fe.system_to_component_index(i).first;
@@ -490,10 +559,16 @@ struct CrossFlow::Impl {
         ffv[vel].get_function_values(solution, uq);
         ffv[vel].get_function_symmetric_gradients(solution, eq);
         ffv[pre].get_function_values(solution, pq);
+        const bool backflow = id == cross_flow_outlet && lin.w && s.backflow_stabilization > 0;
+        if (backflow) ffv[vel].get_function_values(*lin.w, wq);
         for (unsigned iq = 0; iq < fquad.size(); ++iq) {
           const Tensor<1, 3> n = ffv.normal_vector(iq); // out of the air
           const double da = ffv.JxW(iq);
           if (id == cross_flow_outlet) result.flow_rate += uq[iq] * n * da;
+          // the backflow stabilization's traction on the outlet (y), (beta rho/2)|min(w·n,0)| u_y
+          if (backflow && wq[iq] * n < 0)
+            result.outlet_backflow +=
+                -0.5 * s.backflow_stabilization * s.density * (wq[iq] * n) * uq[iq][1] * da;
           if (id == cross_flow_inlet) result.inlet_area += da;
           // force of the air on the solid: ∮ sigma n_b, n_b = -n
           const Tensor<1, 3> fp = pq[iq] * n * da, fvis = -2 * s.viscosity * (eq[iq] * n) * da;
@@ -564,6 +639,7 @@ struct CrossFlow::Impl {
       if (result.converged) {
         // the reactions of the converged state: the Picard form about u itself
         current = Linearization{};
+        kept_valid = false;
         if (!s.stokes) current.w = &solution;
         forces();
       }
@@ -643,6 +719,7 @@ struct CrossFlow::Impl {
       smp.wall_force_y = result.wall_reaction[1];
       smp.inertia_y = result.inertia;
       smp.convective_flux = result.convective_flux;
+      smp.outlet_backflow_y = result.outlet_backflow;
       smp.flow_rate = result.flow_rate;
       smp.max_velocity = result.max_velocity;
       smp.max_courant = last_courant;
@@ -660,6 +737,23 @@ struct CrossFlow::Impl {
       if (!std::isfinite(smp.bead_force_y) || !std::isfinite(smp.max_velocity)) {
         result.message = "the time-dependent solve blew up at t = " + std::to_string(smp.time);
         return;
+      }
+      // the blow-up guard (Navier–Stokes): the Bernoulli speed sqrt(2 p_in / rho) bounds the
+      // steady speeds a pressure difference drives; far above it the march is unstable
+      if (!s.stokes && s.blow_up_speed > 0) {
+        const double ref = s.drive == CrossFlowDrive::pressure_drop
+                               ? std::sqrt(2 * std::abs(s.inlet_pressure) / s.density)
+                               : std::abs(s.stream_velocity);
+        if (smp.max_velocity > s.blow_up_speed * ref) {
+          char buf[320];
+          std::snprintf(buf, sizeof buf,
+                        "the time-dependent Navier-Stokes solve went unstable at t = %.6g s: max "
+                        "|u| = %.4g m/s exceeds %.3g x the reference speed %.4g m/s (Cross "
+                        "flow/blow-up speed)",
+                        smp.time, smp.max_velocity, s.blow_up_speed, ref);
+          result.message = buf;
+          return;
+        }
       }
       if (smp.time >= s.average_from * s.end_time - 1e-12 * s.end_time) {
         ++result.averaged_steps;
@@ -794,12 +888,13 @@ std::vector<std::string> write_cross_flow_history(const CrossFlowResult& r,
   {
     SeriesCsv csv(csv_file,
                   {"time [s]", "F_y beads [N]", "F_y first bead [N]", "F_y middle bead [N]",
-                   "F_y walls [N]", "inertia_y [N]", "convective flux_y [N]", "flow rate [m^3/s]",
-                   "max |u| [m/s]", "max Courant", "FGMRES iterations"});
+                   "F_y walls [N]", "inertia_y [N]", "convective flux_y [N]",
+                   "outlet backflow stabilization_y [N]", "flow rate [m^3/s]", "max |u| [m/s]",
+                   "max Courant", "FGMRES iterations"});
     for (const CrossFlowSample& h : r.history)
       csv.row({h.time, h.bead_force_y, h.first_bead_force_y, h.middle_bead_force_y, h.wall_force_y,
-               h.inertia_y, h.convective_flux, h.flow_rate, h.max_velocity, h.max_courant,
-               double(h.linear_iterations)});
+               h.inertia_y, h.convective_flux, h.outlet_backflow_y, h.flow_rate, h.max_velocity,
+               h.max_courant, double(h.linear_iterations)});
   }
   std::vector<double> t, beads, first, middle;
   for (const CrossFlowSample& h : r.history) {

@@ -20,11 +20,10 @@
 //   BDF1: alpha = 1/dt, h = u^n/dt;  BDF2: alpha = 3/(2dt), h = (4u^n - u^(n-1))/(2dt).
 // Residual-based stabilization (SUPG; Brooks & Hughes 1982; Tezduyar 1991), added to the
 // Galerkin form with the test function tau (w·∇)v:
-//   ∫ tau (w·∇v)·[rho (alpha u - h) + rho (w·∇)u + ∇p] dV,
+//   ∫ tau (w·∇v)·[rho (alpha u - h) + rho (w·∇)u - div(2 mu eps(u)) + ∇p] dV,
 //   tau = [(2/dt)^2 + (2|w|/h_K)^2 + 9 (4 nu/h_K^2)^2]^(-1/2),  h_K = (6|K|/pi)^(1/3) / 2
-// (the cell's equivalent-sphere diameter over the velocity degree); the viscous term of the
-// residual, -mu Δu, is left out (P2: it is not zero, so the stabilization is consistent to
-// O(tau mu |D^2 u|) only). Taylor–Hood needs no pressure stabilization (PSPG).
+// (the cell's equivalent-sphere diameter over the velocity degree); the residual's viscous term is
+// included (below). Taylor–Hood needs no pressure stabilization (PSPG).
 // The Schur complement of the time-dependent system is approximated after Cahouet & Chabard
 // (1988): S^-1 ≈ mu M_p^-1 + rho alpha L_p^-1, L_p the pressure Laplacian with p = 0 on the
 // traction (inlet/outlet) boundaries, one ML AMG V-cycle for L_p^-1; the velocity block gets the
@@ -35,6 +34,17 @@
 // tangential traction; the mirror images make a sheet of parallel chains spaced 2W) or no-slip.
 // Drive `uniform_stream` (validation): u = (0, U, 0) on the inlet and on the side walls (the frame
 // of a sphere moving at U along a tube at rest), traction-free outlet.
+// Outlet backflow stabilization (Navier–Stokes; Bazilevs, Gohean, Hughes, Moser & Zhang 2009;
+// Esmaily-Moghadam, Bazilevs, Hsia, Vignon-Clementel & Marsden 2011): where the air re-enters
+// through the traction-free outlet (w·n < 0) the advection term brings kinetic energy in,
+// ∫ rho (u·∇u)·u dV = ∮ (rho/2)(u·n)|u|^2 dA, and a wake reaching the outlet can blow up. Added to
+// the left-hand side:
+//   ∮_outlet (beta rho / 2) |min(w·n, 0)| u·v dA,
+// which for beta >= 1 removes the inflowing part of that energy flux (beta = 1 cancels it); the
+// term is zero wherever the air leaves, so an outflow boundary is unchanged.
+// SUPG residual: the full strong form of the symmetric-gradient operator,
+//   -div(2 mu eps(u)) = -mu (Δu + ∇ div u)  (second derivatives of the P2 velocity, constant
+// per affine cell).
 //
 // Forces on bead b (on it, by the air) [N]: `total`, the consistent reaction
 //   F_k = -R(u, p; e_k phi_b),  phi_b = sum of the velocity shape functions of b's surface nodes,
@@ -82,10 +92,16 @@ struct CrossFlowSettings {
   bool supg = true;               // the streamline-upwind stabilization (Navier–Stokes)
   bool start_from_stokes = false; // initial state: the Stokes solution (else the air at rest:
                                   // the pressure difference switched on at t = 0)
+  // beta of the outlet backflow stabilization (header; 0: off; energy-stable for beta >= 1)
+  double backflow_stabilization = 1;
+  // Navier–Stokes march: stop as unstable when max |u| exceeds this many reference speeds,
+  // sqrt(2 p_in / rho) (pressure_drop) or U (uniform_stream); 0: never
+  double blow_up_speed = 20;
 };
 
 // One time step of the time-dependent solve: the y components (flow direction) of the air force
-// on all the beads and on the walls (consistent reactions), the y momentum of the air, the flow.
+// on all the beads and on the walls (consistent reactions), the y momentum of the air, the flow;
+// the y momentum balance of a step: Delta p A = beads + walls + inertia + convective + backflow.
 struct CrossFlowSample {
   double time = 0;                // [s]
   double bead_force_y = 0;        // sum over the beads [N]
@@ -94,6 +110,7 @@ struct CrossFlowSample {
   double wall_force_y = 0;        // [N]
   double inertia_y = 0;           // ∫ rho (du/dt)_y dV of the step [N]
   double convective_flux = 0;     // ∫ rho ((w·∇)u)_y dV [N]
+  double outlet_backflow_y = 0;   // ∮_outlet (beta rho/2)|min(w·n,0)| u_y dA (header) [N]
   double flow_rate = 0;           // through the outlet [m^3/s]
   double max_velocity = 0;        // [m/s]
   double max_courant = 0;         // max over the cells of |u| dt / h_K
@@ -120,6 +137,7 @@ struct CrossFlowResult {
   double inlet_area = 0;                             // [m^2]
   double convective_flux = 0; // ∫ rho (u·∇u)_y dV = net y-momentum outflow [N]
   double inertia = 0;         // ∫ rho (du/dt)_y dV of the last step (bdf2) [N]
+  double outlet_backflow = 0; // the backflow stabilization's y traction on the outlet [N]
   // bdf2: one sample per step; bead_force is then the mean over the averaging window
   std::vector<CrossFlowSample> history;
   unsigned time_steps = 0, averaged_steps = 0;

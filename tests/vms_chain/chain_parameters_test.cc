@@ -78,12 +78,17 @@ TEST(ChainParameters, CrossFlowScene) {
 }
 
 TEST(ChainParameters, TimeDependentCrossFlow) {
-  const ChainParameters p =
-      parse({"Air load/model=cross flow", "Air load/Cross flow/equations=navier-stokes",
-             "Air load/Cross flow/time scheme=bdf2", "Air load/Cross flow/time step=5e-6",
-             "Air load/Cross flow/end time=2e-4", "Air load/Cross flow/average from=0.25",
-             "Air load/Cross flow/stabilization=none", "Air load/Cross flow/initial state=stokes"});
+  const ChainParameters p = parse(
+      {"Air load/model=cross flow", "Air load/Cross flow/equations=navier-stokes",
+       "Air load/Cross flow/time scheme=bdf2", "Air load/Cross flow/time step=5e-6",
+       "Air load/Cross flow/end time=2e-4", "Air load/Cross flow/average from=0.25",
+       "Air load/Cross flow/stabilization=none", "Air load/Cross flow/initial state=stokes",
+       "Air load/Cross flow/backflow stabilization=0.5", "Air load/Cross flow/blow-up speed=0"});
   const CrossFlowSettings& c = p.cross_flow;
+  EXPECT_DOUBLE_EQ(c.backflow_stabilization, 0.5);
+  EXPECT_DOUBLE_EQ(c.blow_up_speed, 0);
+  EXPECT_THROW(parse({"Air load/Cross flow/backflow stabilization=-1"}), InputError);
+  EXPECT_THROW(parse({"Air load/Cross flow/blow-up speed=-2"}), InputError);
   EXPECT_EQ(c.time_scheme, CrossFlowTimeScheme::bdf2);
   EXPECT_FALSE(c.stokes);
   EXPECT_DOUBLE_EQ(c.time_step, 5e-6);
@@ -104,6 +109,7 @@ TEST(ChainParameters, TimeDependentCrossFlow) {
   EXPECT_EQ(ns.cross_flow.time_scheme, CrossFlowTimeScheme::bdf2);
   EXPECT_FALSE(ns.cross_flow.stokes);
   EXPECT_DOUBLE_EQ(ns.cross_flow.inlet_pressure, 20);
+  EXPECT_DOUBLE_EQ(ns.cross_flow.backflow_stabilization, 1); // the default: energy-stable
 }
 
 TEST(ChainParameters, ThreeDimensionalScene) {

@@ -111,24 +111,48 @@ TEST(CrossFlowTransient, TimeIntegratorIsSecondOrder) {
   EXPECT_LT(order, 2.6);
 }
 
-// Conservation of momentum in time: the air in a channel across 3 beads (no-slip side walls),
-// Delta p = 20 Pa switched on with the air at rest. At every step the y momentum balance of the
-// discrete system, Delta p A = F_beads + F_walls + ∫ rho (du/dt)_y + ∫ rho ((w·∇)u)_y, holds with
-// the consistent reactions (SUPG adds nothing to it: its test function (w·∇)e_y vanishes), and
-// early on most of Delta p A accelerates the air.
-TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
+// The 3-bead channel of the tests below: beads of the paper's chain (sigma = 330 um) along x, the
+// air from y = -2 sigma to y_hi, Delta p = 20 Pa, the air at rest at t = 0.
+namespace {
+CrossFlowSettings three_bead_channel(double y_hi_over_sigma, double h_bead_over_r) {
   const double sigma = 330e-6, r = 0.5 * sigma, spacing = sigma - 6.6e-8;
   CrossFlowSettings s;
   CrossFlowGeometry& g = s.geometry;
   for (int i = 0; i < 3; ++i) g.centres.push_back({(i - 1) * spacing, 0, 0});
   g.bead_radius = r, g.neck_radius = 0.3 * r;
   g.x_lo = g.centres.front()[0] - r - 0.5 * sigma, g.x_hi = g.centres.back()[0] + r + 0.5 * sigma;
-  g.y_lo = -2 * sigma, g.y_hi = 2 * sigma, g.z_lo = -sigma, g.z_hi = sigma;
-  g.bead_size = 0.4 * r, g.far_size = 1.5 * r, g.growth = 0.4;
+  g.y_lo = -2 * sigma, g.y_hi = y_hi_over_sigma * sigma, g.z_lo = -sigma, g.z_hi = sigma;
+  g.bead_size = h_bead_over_r * r, g.far_size = 1.5 * r, g.growth = 0.4;
   s.stokes = false;
   s.inlet_pressure = 20;
-  s.slip_side_walls = false;
   s.time_scheme = CrossFlowTimeScheme::bdf2;
+  return s;
+}
+} // namespace
+
+// The blow-up guard stops a Navier–Stokes march whose max |u| exceeds `blow_up_speed` Bernoulli
+// speeds sqrt(2 Delta p / rho) (5.77 m/s at 20 Pa): with a limit of 1e-3 of it the first step
+// (max |u| 0.16 m/s) trips it, and the run reports it as not converged, history kept.
+TEST(CrossFlowTransient, BlowUpGuardStopsTheMarch) {
+  CrossFlowSettings s = three_bead_channel(2, 0.6);
+  s.time_step = 5e-6, s.end_time = 2e-5;
+  s.blow_up_speed = 1e-3;
+  CrossFlow flow(s);
+  const CrossFlowResult& r = flow.solve();
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("went unstable"), std::string::npos) << r.message;
+  ASSERT_EQ(r.history.size(), 1u);
+  EXPECT_GT(r.history[0].max_velocity, 1e-3 * std::sqrt(2 * 20 / 1.2));
+}
+
+// Conservation of momentum in time: the air in a channel across 3 beads (no-slip side walls),
+// Delta p = 20 Pa switched on with the air at rest. At every step the y momentum balance of the
+// discrete system, Delta p A = F_beads + F_walls + ∫ rho (du/dt)_y + ∫ rho ((w·∇)u)_y, holds with
+// the consistent reactions (SUPG adds nothing to it: its test function (w·∇)e_y vanishes), and
+// early on most of Delta p A accelerates the air.
+TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
+  CrossFlowSettings s = three_bead_channel(2, 0.4);
+  s.slip_side_walls = false;
   s.time_step = 5e-6, s.end_time = 3e-5, s.average_from = 0.5;
   CrossFlow flow(s);
   const CrossFlowResult& res = flow.solve();
@@ -138,7 +162,8 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
   // rho h / alpha ~ the air's momentum; the balance is otherwise exact algebra of the scheme.
   for (const CrossFlowSample& h : res.history) {
     const double balance =
-        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux) / dpa;
+        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux + h.outlet_backflow_y) /
+        dpa;
     std::printf("t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
                 "balance %.8f, max |u| %.3f m/s, %u FGMRES iterations\n",
                 h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux, balance,
@@ -150,4 +175,38 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
   EXPECT_GT(res.history.front().inertia_y / dpa, 0.5);
   // ... and its share falls as the wall and bead shear build up.
   EXPECT_LT(res.history.back().inertia_y, res.history.front().inertia_y);
+}
+
+// The outlet backflow stabilization in the momentum balance: Delta p reversed (-20 Pa at y_lo), so
+// the air enters through the whole traction-free outlet and the backflow term (header) acts on
+// all of it. Its traction is part of the discrete momentum balance,
+// Delta p A = beads + walls + inertia + convective + backflow, which must close as in the test
+// above; the term resists the inflow, so it has the sign of the drive (here -y) and, at beta = 1,
+// the size rho/2 ∮|u·n| u_y dA of the kinetic energy flux it removes.
+TEST(CrossFlowTransient, MomentumBalanceWithAirEnteringThroughTheOutlet) {
+  CrossFlowSettings s = three_bead_channel(2, 0.5);
+  s.slip_side_walls = false;
+  s.inlet_pressure = -20;
+  s.time_step = 5e-6, s.end_time = 2e-5, s.average_from = 0.5;
+  CrossFlow flow(s);
+  const CrossFlowResult& res = flow.solve();
+  ASSERT_TRUE(res.converged) << res.message;
+  const double dpa = s.inlet_pressure * res.inlet_area;
+  for (const CrossFlowSample& h : res.history) {
+    const double balance =
+        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux + h.outlet_backflow_y) /
+        dpa;
+    std::printf("t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
+                "backflow %.3e N, balance %.8f, flow rate %.3e m^3/s\n",
+                h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux,
+                h.outlet_backflow_y, balance, h.flow_rate);
+    // 2e-5: as above (FGMRES tolerance)
+    EXPECT_NEAR(balance, 1.0, 2e-5) << "t " << h.time;
+    EXPECT_LT(h.flow_rate, 0); // air enters through the outlet
+  }
+  // from the second step on w = 2u^n - u^(n-1) is not zero, the term acts and resists the inflow
+  const CrossFlowSample& last = res.history.back();
+  EXPECT_LT(last.outlet_backflow_y, 0);
+  // without the term the balance misses it: its share is well above the FGMRES tolerance
+  EXPECT_GT(std::abs(last.outlet_backflow_y / dpa), 1e-4);
 }
