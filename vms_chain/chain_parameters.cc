@@ -125,6 +125,16 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "beta of the outlet backflow stabilization (Navier-Stokes; Esmaily-Moghadam "
                     "et al. 2011): (beta rho/2) |min(u.n, 0)| u.v on the traction-free outlet "
                     "where air re-enters; energy-stable for beta >= 1, 0 switches it off");
+  prm.declare_entry("advection form", "convective",
+                    Patterns::Selection("skew-symmetric|convective"),
+                    "Time-dependent Navier-Stokes: the convective form (w.grad)u, or Temam's "
+                    "skew-symmetric form with (rho/2)(div w) u.v added (energy-neutral in the "
+                    "volume; on the 3-bead case of docs/chain.md §7c it blows up sooner, at the "
+                    "inlet corner)");
+  prm.declare_entry("inlet pressure", "static", Patterns::Selection("static|total"),
+                    "Time-dependent Navier-Stokes: Delta p is the static pressure on the inlet, "
+                    "or the total pressure p + rho/2 |u|^2 of the entering air (a plenum at rest "
+                    "below the bed; energy-stable inlet, docs/chain.md §7c)");
   prm.declare_entry("blow-up speed", "20", Patterns::Double(0),
                     "Time-dependent Navier-Stokes: the run stops as unstable (exit 3) when max "
                     "|u| exceeds this many Bernoulli speeds sqrt(2 Delta p / rho); 0: never");
@@ -371,6 +381,8 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     c.start_from_stokes = prm.get("initial state") == "stokes";
     c.backflow_stabilization = prm.get_double("backflow stabilization");
     c.blow_up_speed = prm.get_double("blow-up speed");
+    c.skew_symmetric_advection = prm.get("advection form") == "skew-symmetric";
+    c.inlet_total_pressure = prm.get("inlet pressure") == "total";
     cross_flow_load_in_time = prm.get("load in time") == "history";
     if (air_load == AirLoadModel::cross_flow && cross_flow_load_in_time &&
         c.time_scheme != CrossFlowTimeScheme::bdf2)

@@ -325,8 +325,9 @@ int ChainRun::run_chain_study() {
     figure("cross_flow_mesh_seconds", fr.mesh_seconds);
     figure("cross_flow_wall_seconds", fr.wall_seconds);
     if (!fr.converged) {
-      // the steps marched so far tell where it went wrong
+      // the steps marched so far and the last state tell where it went wrong
       write_cross_flow_history(fr, dir_->file(""));
+      if (!fr.history.empty()) flow.write_vtu(dir_->file("cross_flow.vtu"));
       write_manifest();
       std::cerr << "airgrain-chain: the air cross flow did not converge: " << fr.message << "\n";
       return exit_numerical_instability;

@@ -1,6 +1,7 @@
 #include "vms_chain/cross_flow.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -106,6 +107,9 @@ struct CrossFlow::Impl {
   Linearization current;       // of the last solve (for the reactions)
   BlockVec advection, history; // w and h of the current time step
   double last_courant = 0;
+  // cell dof of velocity component c of scalar P2 shape function a, of pressure shape function k
+  std::array<std::array<unsigned, 10>, 3> u_dof{};
+  std::array<unsigned, 4> p_dof{};
   std::vector<int> dof_owner; // find_dof_owners()
   // the velocity shape functions' second derivatives (SUPG), at one point of the cell
   mutable FEValues<3> hessian_values{mapping, fe, QGaussSimplex<3>(1), update_hessians};
@@ -124,7 +128,15 @@ struct CrossFlow::Impl {
   const FEValuesExtractors::Vector vel{0};
   const FEValuesExtractors::Scalar pre{3};
 
-  explicit Impl(const CrossFlowSettings& settings) : s(settings) {}
+  explicit Impl(const CrossFlowSettings& settings) : s(settings) {
+    for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
+      const auto [c, a] = fe.system_to_component_index(i);
+      if (c < 3)
+        u_dof[c][a] = i;
+      else
+        p_dof[a] = i;
+    }
+  }
 
   unsigned n_beads() const { return unsigned(s.geometry.centres.size()); }
 
@@ -207,91 +219,107 @@ struct CrossFlow::Impl {
   void cell_system(const typename DoFHandler<3>::active_cell_iterator& cell, FEValues<3>& fv,
                    FEFaceValues<3>& ffv, const Linearization& lin, FullMatrix<double>& k,
                    Vector<double>& f, FullMatrix<double>* mp) const {
-    const unsigned nd = fe.n_dofs_per_cell(), nq = fv.n_quadrature_points;
+    const unsigned nq = fv.n_quadrature_points;
     const BlockVec* w = lin.w;
     const bool newton = lin.newton, unsteady = lin.history != nullptr;
     fv.reinit(cell);
     k = 0, f = 0;
     if (mp) *mp = 0;
-    // Every shape function of the Taylor–Hood system is primitive: velocity dof i is phi_i e_c(i)
-    // (scalar phi_i, gradient g_i), pressure dof i is the scalar psi_i. The forms in components:
-    //   2 mu eps(phi_j e_d):eps(phi_i e_c) = mu (g_i·g_j delta_cd + g_i[d] g_j[c]),
-    //   div(phi_j e_d) = g_j[d],  (w·∇)(phi_j e_d)·(phi_i e_c) = delta_cd (w·g_j) phi_i,
-    //   ((phi_j e_d)·∇)w·(phi_i e_c) = (∇w)[c][d] phi_j phi_i.
-    std::vector<Tensor<1, 3>> wq(nq), hq(nq), g(nd);
+    // Every shape function of the Taylor–Hood system is primitive: velocity dof (c, a) is
+    // phi_a e_c (scalar P2 phi_a, gradient g_a; dof index u_dof[c][a]), pressure dof k is the
+    // scalar P1 psi_k (p_dof[k]). The forms in components, test (c, a), trial (d, b):
+    //   2 mu eps(phi_b e_d):eps(phi_a e_c) = mu (g_a·g_b delta_cd + g_a[d] g_b[c]),
+    //   div(phi_b e_d) = g_b[d],  (w·∇)(phi_b e_d)·(phi_a e_c) = delta_cd (w·g_b) phi_a,
+    //   ((phi_b e_d)·∇)w·(phi_a e_c) = (∇w)[c][d] phi_b phi_a,
+    // so the scalar products are formed once per pair (a, b) and spread over the 3 x 3 components.
+    constexpr unsigned nu_s = 10, np_s = 4; // P2 and P1 shape functions of a tetrahedron
+    std::vector<Tensor<1, 3>> wq(nq), hq(nq);
     std::vector<Tensor<2, 3>> gwq(nq);
-    std::vector<double> v(nd), wg(nd);
-    std::vector<Tensor<2, 3>> hess(nd); // SUPG: second derivatives of the velocity shape functions
+    std::array<double, nu_s> va, wga, ta, lap;
+    std::array<Tensor<1, 3>, nu_s> ga;
+    std::array<Tensor<2, 3>, nu_s> hess; // SUPG: second derivatives of phi_b
+    std::array<double, np_s> vp;
+    std::array<Tensor<1, 3>, np_s> gp;
     if (w) fv[vel].get_function_values(*w, wq);
     if (w && newton) fv[vel].get_function_gradients(*w, gwq);
+    // Temam's skew-symmetric form (time steps): + (rho/2)(div w) u·v (header)
+    const bool skew = w && unsteady && s.skew_symmetric_advection;
+    std::vector<double> divw(nq, 0.0);
+    if (skew) fv[vel].get_function_divergences(*w, divw);
     if (unsteady) fv[vel].get_function_values(*lin.history, hq);
     const double mu = s.viscosity, rho = s.density, alpha = lin.alpha;
     const bool supg = lin.supg && w && unsteady;
     const double hk = cell_length(cell->measure()), nu = mu / rho;
-    std::vector<unsigned> comp(nd);
-    for (unsigned i = 0; i < nd; ++i) comp[i] = fe.system_to_component_index(i).first;
     // P2 on an affine (P1-mapped) cell: the second derivatives are constant, one point suffices
     if (supg) {
       hessian_values.reinit(cell);
-      for (unsigned i = 0; i < nd; ++i)
-        if (comp[i] < 3) hess[i] = hessian_values.shape_hessian_component(i, 0, comp[i]);
+      for (unsigned b = 0; b < nu_s; ++b) {
+        hess[b] = hessian_values.shape_hessian_component(u_dof[0][b], 0, 0);
+        lap[b] = trace(hess[b]);
+      }
     }
     for (unsigned iq = 0; iq < nq; ++iq) {
-      for (unsigned i = 0; i < nd; ++i) {
-        v[i] = fv.shape_value_component(i, iq, comp[i]);
-        g[i] = fv.shape_grad_component(i, iq, comp[i]);
-        wg[i] = w ? wq[iq] * g[i] : 0.0;
-      }
       const double dx = fv.JxW(iq);
-      // SUPG (header): tau (w·∇v)·[rho (alpha u - h) + rho (w·∇)u + ∇p]
+      // SUPG (header): tau (w·∇v)·[rho (alpha u - h) + rho (w·∇)u - div(2 mu eps(u)) + ∇p]
       double tau = 0;
       if (supg) {
         const double wn = wq[iq].norm();
         const double t_dt = 2 / lin.time_step, t_adv = 2 * wn / hk, t_vis = 4 * nu / (hk * hk);
         tau = 1 / std::sqrt(t_dt * t_dt + t_adv * t_adv + 9 * t_vis * t_vis);
       }
-      for (unsigned i = 0; i < nd; ++i) {
-        const unsigned c = comp[i];
-        if (c == 3) { // continuity row: -psi_i div u (and the pressure mass matrix)
-          for (unsigned j = 0; j < nd; ++j) {
-            const unsigned d = comp[j];
-            if (d < 3)
-              k(i, j) -= v[i] * g[j][d] * dx;
-            else if (mp)
-              (*mp)(i, j) += v[i] * v[j] * dx;
-          }
-          continue;
-        }
-        // right-hand side: Newton rho (w·∇)w, the time step's rho h, SUPG's tau rho (w·∇v)·h
-        double fi = 0;
-        if (w && newton) fi += rho * (gwq[iq] * wq[iq])[c] * v[i];
-        if (unsteady) fi += rho * hq[iq][c] * (v[i] + tau * wg[i]);
-        f(i) += fi * dx;
-        for (unsigned j = 0; j < nd; ++j) {
-          const unsigned d = comp[j];
-          double a;
-          if (d == 3) {
-            a = -v[j] * g[i][c]; // -p div v
-            if (supg) a += tau * wg[i] * g[j][c];
-          } else {
-            a = mu * g[i][d] * g[j][c];
-            // SUPG's viscous residual, -mu (Δ(phi_j e_d) + ∇ div(phi_j e_d)) in component c
-            if (supg) a -= tau * wg[i] * mu * ((c == d ? trace(hess[j]) : 0.0) + hess[j][c][d]);
-            if (c == d) {
-              a += mu * (g[i] * g[j]);
-              double m = 0; // rho (alpha phi_j + (w·∇)phi_j), tested with phi_i and tau (w·∇)phi_i
-              if (unsteady) m += rho * alpha * v[j];
-              if (w) m += rho * wg[j];
-              a += m * (v[i] + (supg ? tau * wg[i] : 0.0));
+      for (unsigned a = 0; a < nu_s; ++a) {
+        va[a] = fv.shape_value_component(u_dof[0][a], iq, 0);
+        ga[a] = fv.shape_grad_component(u_dof[0][a], iq, 0);
+        wga[a] = w ? wq[iq] * ga[a] : 0.0;
+        ta[a] = va[a] + tau * wga[a]; // the test function's weight: phi_a + tau (w·∇)phi_a
+      }
+      for (unsigned kk = 0; kk < np_s; ++kk) {
+        vp[kk] = fv.shape_value_component(p_dof[kk], iq, 3);
+        if (supg) gp[kk] = fv.shape_grad_component(p_dof[kk], iq, 3);
+      }
+      const Tensor<2, 3> nw = newton ? rho * gwq[iq] : Tensor<2, 3>();
+      // right-hand side: Newton rho (w·∇)w, the time step's rho h (with SUPG's tau (w·∇v)·)
+      Tensor<1, 3> rhs_q;
+      if (newton) rhs_q += nw * wq[iq];
+      const Tensor<1, 3> hist_q = unsteady ? rho * hq[iq] : Tensor<1, 3>();
+      for (unsigned a = 0; a < nu_s; ++a) {
+        for (unsigned c = 0; c < 3; ++c)
+          f(u_dof[c][a]) += (rhs_q[c] * va[a] + hist_q[c] * ta[a]) * dx;
+        for (unsigned b = 0; b < nu_s; ++b) {
+          // the component-diagonal part: viscous g_a·g_b, rho (alpha phi_b + (w·∇)phi_b) tested
+          // with phi_a + tau (w·∇)phi_a, SUPG's -mu Δphi_b
+          double diag = mu * (ga[a] * ga[b]) + rho * (alpha * va[b] + wga[b]) * ta[a];
+          if (skew) diag += 0.5 * rho * divw[iq] * va[a] * va[b];
+          const double sv = supg ? tau * wga[a] * mu : 0.0; // SUPG weight of -mu D^2 phi_b
+          diag -= sv * lap[b];
+          const double vv = va[a] * va[b];
+          for (unsigned c = 0; c < 3; ++c) {
+            const unsigned i = u_dof[c][a];
+            for (unsigned d = 0; d < 3; ++d) {
+              double val = mu * ga[a][d] * ga[b][c] + nw[c][d] * vv;
+              if (supg) val -= sv * hess[b][c][d]; // -mu ∇ div(phi_b e_d), component c
+              if (c == d) val += diag;
+              k(i, u_dof[d][b]) += val * dx;
             }
-            if (w && newton) a += rho * gwq[iq][c][d] * v[j] * v[i];
           }
-          k(i, j) += a * dx;
         }
+        // -p div v (+ SUPG's tau (w·∇)v·∇p)
+        for (unsigned kk = 0; kk < np_s; ++kk)
+          for (unsigned c = 0; c < 3; ++c)
+            k(u_dof[c][a], p_dof[kk]) +=
+                (-vp[kk] * ga[a][c] + (supg ? tau * wga[a] * gp[kk][c] : 0.0)) * dx;
+      }
+      // continuity rows -psi_k div u, and the pressure mass matrix
+      for (unsigned kk = 0; kk < np_s; ++kk) {
+        for (unsigned b = 0; b < nu_s; ++b)
+          for (unsigned d = 0; d < 3; ++d) k(p_dof[kk], u_dof[d][b]) -= vp[kk] * ga[b][d] * dx;
+        if (mp)
+          for (unsigned l = 0; l < np_s; ++l) (*mp)(p_dof[kk], p_dof[l]) += vp[kk] * vp[l] * dx;
       }
     }
     if (!cell->at_boundary()) return;
     const double load = lin.load, beta = s.backflow_stabilization;
+    const unsigned nd = fe.n_dofs_per_cell();
     std::vector<Tensor<1, 3>> wf(ffv.n_quadrature_points);
     for (const unsigned fi : cell->face_indices()) {
       if (!cell->face(fi)->at_boundary()) continue;
@@ -301,21 +329,28 @@ struct CrossFlow::Impl {
         for (unsigned iq = 0; iq < ffv.n_quadrature_points; ++iq)
           for (unsigned i = 0; i < nd; ++i)
             f(i) += load * s.inlet_pressure * ffv[vel].value(i, iq)[1] * ffv.JxW(iq);
-      } else if (id == cross_flow_outlet && w && beta > 0) {
+      }
+      // the inflow face term: on the outlet where air re-enters (backflow stabilization), and on
+      // the inlet too when p_in is the total pressure (inlet_total_pressure)
+      if (((id == cross_flow_outlet && beta > 0) ||
+           (id == cross_flow_inlet && s.inlet_total_pressure &&
+            s.drive == CrossFlowDrive::pressure_drop)) &&
+          w) {
+        const double b_face = id == cross_flow_outlet ? beta : 1.0;
         // backflow stabilization (header): (beta rho / 2) |min(w·n, 0)| u·v on the outlet
         ffv.reinit(cell, fi);
         ffv[vel].get_function_values(*w, wf);
         for (unsigned iq = 0; iq < ffv.n_quadrature_points; ++iq) {
           const double wn = wf[iq] * ffv.normal_vector(iq);
           if (wn >= 0) continue;
-          const double coef = -0.5 * beta * rho * wn * ffv.JxW(iq);
-          for (unsigned i = 0; i < nd; ++i) {
-            const unsigned c = comp[i];
-            if (c == 3) continue;
-            const double vi = ffv.shape_value_component(i, iq, c);
-            if (vi == 0) continue;
-            for (unsigned j = 0; j < nd; ++j)
-              if (comp[j] == c) k(i, j) += coef * vi * ffv.shape_value_component(j, iq, c);
+          const double coef = -0.5 * b_face * rho * wn * ffv.JxW(iq);
+          for (unsigned a = 0; a < 10; ++a) {
+            const double va_f = ffv.shape_value_component(u_dof[0][a], iq, 0);
+            if (va_f == 0) continue;
+            for (unsigned b = 0; b < 10; ++b) {
+              const double m = coef * va_f * ffv.shape_value_component(u_dof[0][b], iq, 0);
+              for (unsigned c = 0; c < 3; ++c) k(u_dof[c][a], u_dof[c][b]) += m;
+            }
           }
         }
       }
@@ -513,21 +548,29 @@ struct CrossFlow::Impl {
     result.inlet_area = 0, result.inertia = 0;
     double courant = 0;
     const Linearization& lin = current;
+    const bool skew = lin.w && lin.history && s.skew_symmetric_advection;
+    std::vector<double> dv(quad.size(), 0.0);
     for (const auto& cell : dof.active_cell_iterators()) {
       fv.reinit(cell);
       fv[vel].get_function_values(solution, uv);
       fv[vel].get_function_gradients(solution, gv);
       if (lin.w) fv[vel].get_function_values(*lin.w, wv);
       if (lin.history) fv[vel].get_function_values(*lin.history, hv);
+      if (skew) fv[vel].get_function_divergences(*lin.w, dv);
       double cell_max = 0;
       for (unsigned iq = 0; iq < quad.size(); ++iq) {
         cell_max = std::max(cell_max, uv[iq].norm());
         // the advection of the solved system: (w·∇)u (steady Newton: w = u at convergence)
         if (lin.w) result.convective_flux += s.density * (gv[iq] * wv[iq])[1] * fv.JxW(iq);
+        if (skew) result.convective_flux += 0.5 * s.density * dv[iq] * uv[iq][1] * fv.JxW(iq);
         if (lin.history)
           result.inertia += s.density * (lin.alpha * uv[iq] - hv[iq])[1] * fv.JxW(iq);
       }
-      result.max_velocity = std::max(result.max_velocity, cell_max);
+      if (cell_max > result.max_velocity) {
+        result.max_velocity = cell_max;
+        const Point<3> c = cell->center();
+        result.max_velocity_at = {c[0], c[1], c[2]};
+      }
       if (lin.history)
         courant = std::max(courant, cell_max * lin.time_step / cell_length(cell->measure()));
       cell->get_dof_indices(idx);
@@ -559,7 +602,10 @@ struct CrossFlow::Impl {
         ffv[vel].get_function_values(solution, uq);
         ffv[vel].get_function_symmetric_gradients(solution, eq);
         ffv[pre].get_function_values(solution, pq);
-        const bool backflow = id == cross_flow_outlet && lin.w && s.backflow_stabilization > 0;
+        const bool backflow = lin.w && ((id == cross_flow_outlet && s.backflow_stabilization > 0) ||
+                                        (id == cross_flow_inlet && s.inlet_total_pressure &&
+                                         s.drive == CrossFlowDrive::pressure_drop));
+        const double b_face = id == cross_flow_outlet ? s.backflow_stabilization : 1.0;
         if (backflow) ffv[vel].get_function_values(*lin.w, wq);
         for (unsigned iq = 0; iq < fquad.size(); ++iq) {
           const Tensor<1, 3> n = ffv.normal_vector(iq); // out of the air
@@ -567,8 +613,7 @@ struct CrossFlow::Impl {
           if (id == cross_flow_outlet) result.flow_rate += uq[iq] * n * da;
           // the backflow stabilization's traction on the outlet (y), (beta rho/2)|min(w·n,0)| u_y
           if (backflow && wq[iq] * n < 0)
-            result.outlet_backflow +=
-                -0.5 * s.backflow_stabilization * s.density * (wq[iq] * n) * uq[iq][1] * da;
+            result.outlet_backflow += -0.5 * b_face * s.density * (wq[iq] * n) * uq[iq][1] * da;
           if (id == cross_flow_inlet) result.inlet_area += da;
           // force of the air on the solid: ∮ sigma n_b, n_b = -n
           const Tensor<1, 3> fp = pq[iq] * n * da, fvis = -2 * s.viscosity * (eq[iq] * n) * da;
@@ -722,6 +767,7 @@ struct CrossFlow::Impl {
       smp.outlet_backflow_y = result.outlet_backflow;
       smp.flow_rate = result.flow_rate;
       smp.max_velocity = result.max_velocity;
+      smp.max_velocity_at = result.max_velocity_at;
       smp.max_courant = last_courant;
       smp.linear_iterations = its;
       result.history.push_back(smp);
@@ -729,11 +775,14 @@ struct CrossFlow::Impl {
       if (s.verbose)
         std::fprintf(stderr,
                      "cross flow: step %u, t %.4g s, %u FGMRES iterations, bead force %.4g N, max "
-                     "|u| %.4g m/s, Courant %.3g (so far: assembly %.1f s, AMG %.1f s [%u], "
+                     "|u| %.4g m/s at (%.0f, %.0f, %.0f) um, Courant %.3g (so far: assembly %.1f "
+                     "s, AMG %.1f s [%u], "
                      "FGMRES %.1f s, forces %.1f s)\n",
-                     n + 1, smp.time, its, smp.bead_force_y, smp.max_velocity, last_courant,
-                     result.assembly_seconds, result.amg_seconds, result.amg_builds,
-                     result.krylov_seconds, result.force_seconds);
+                     n + 1, smp.time, its, smp.bead_force_y, smp.max_velocity,
+                     1e6 * smp.max_velocity_at[0], 1e6 * smp.max_velocity_at[1],
+                     1e6 * smp.max_velocity_at[2], last_courant, result.assembly_seconds,
+                     result.amg_seconds, result.amg_builds, result.krylov_seconds,
+                     result.force_seconds);
       if (!std::isfinite(smp.bead_force_y) || !std::isfinite(smp.max_velocity)) {
         result.message = "the time-dependent solve blew up at t = " + std::to_string(smp.time);
         return;
@@ -745,12 +794,13 @@ struct CrossFlow::Impl {
                                ? std::sqrt(2 * std::abs(s.inlet_pressure) / s.density)
                                : std::abs(s.stream_velocity);
         if (smp.max_velocity > s.blow_up_speed * ref) {
-          char buf[320];
+          char buf[400];
           std::snprintf(buf, sizeof buf,
                         "the time-dependent Navier-Stokes solve went unstable at t = %.6g s: max "
-                        "|u| = %.4g m/s exceeds %.3g x the reference speed %.4g m/s (Cross "
-                        "flow/blow-up speed)",
-                        smp.time, smp.max_velocity, s.blow_up_speed, ref);
+                        "|u| = %.4g m/s at (%.4g, %.4g, %.4g) m exceeds %.3g x the reference "
+                        "speed %.4g m/s (Cross flow/blow-up speed)",
+                        smp.time, smp.max_velocity, smp.max_velocity_at[0], smp.max_velocity_at[1],
+                        smp.max_velocity_at[2], s.blow_up_speed, ref);
           result.message = buf;
           return;
         }
@@ -890,11 +940,12 @@ std::vector<std::string> write_cross_flow_history(const CrossFlowResult& r,
                   {"time [s]", "F_y beads [N]", "F_y first bead [N]", "F_y middle bead [N]",
                    "F_y walls [N]", "inertia_y [N]", "convective flux_y [N]",
                    "outlet backflow stabilization_y [N]", "flow rate [m^3/s]", "max |u| [m/s]",
-                   "max Courant", "FGMRES iterations"});
+                   "max |u| at x [m]", "at y [m]", "at z [m]", "max Courant", "FGMRES iterations"});
     for (const CrossFlowSample& h : r.history)
       csv.row({h.time, h.bead_force_y, h.first_bead_force_y, h.middle_bead_force_y, h.wall_force_y,
                h.inertia_y, h.convective_flux, h.outlet_backflow_y, h.flow_rate, h.max_velocity,
-               h.max_courant, double(h.linear_iterations)});
+               h.max_velocity_at[0], h.max_velocity_at[1], h.max_velocity_at[2], h.max_courant,
+               double(h.linear_iterations)});
   }
   std::vector<double> t, beads, first, middle;
   for (const CrossFlowSample& h : r.history) {

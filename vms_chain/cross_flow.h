@@ -42,6 +42,17 @@
 //   ∮_outlet (beta rho / 2) |min(w·n, 0)| u·v dA,
 // which for beta >= 1 removes the inflowing part of that energy flux (beta = 1 cancels it); the
 // term is zero wherever the air leaves, so an outflow boundary is unchanged.
+// Skew-symmetric advection (time steps, optional: `advection form = skew-symmetric`; Temam 1968;
+// on the 3-bead case of docs/chain.md §7c it blows up sooner, at the inlet corner): the
+// extrapolated w is only weakly
+// divergence-free, and the convective form then does work on the air, ∫ rho (w·∇u)·u dV =
+// ∮ (rho/2)(w·n)|u|^2 dA - ∫ (rho/2)(div w)|u|^2 dV. Adding (rho/2)(div w) u·v to the left-hand
+// side removes the volume part (consistent: div u = 0), so only the boundary flux remains, which
+// the backflow term controls on the outlet. The y momentum balance counts it with the advection.
+// Total-pressure inlet (`inlet pressure = total`): the same face term with beta = 1 on the inlet
+// makes p_in the total pressure of the entering air, -(p_in - (rho/2) u_n^2) n, and removes the
+// kinetic energy the traction inlet otherwise lets in; the static inlet (default) keeps the
+// static pressure difference of the paper.
 // SUPG residual: the full strong form of the symmetric-gradient operator,
 //   -div(2 mu eps(u)) = -mu (Δu + ∇ div u)  (second derivatives of the P2 velocity, constant
 // per affine cell).
@@ -94,6 +105,11 @@ struct CrossFlowSettings {
                                   // the pressure difference switched on at t = 0)
   // beta of the outlet backflow stabilization (header; 0: off; energy-stable for beta >= 1)
   double backflow_stabilization = 1;
+  // time steps: Temam's skew-symmetric advection (header); false (default): the convective form
+  bool skew_symmetric_advection = false;
+  // pressure_drop: p_in is the total pressure p + (rho/2)|u|^2 of the air entering (a plenum at
+  // rest below the inlet): (rho/2)|min(w·n,0)| u·v on the inlet too (header); false: static
+  bool inlet_total_pressure = false;
   // Navier–Stokes march: stop as unstable when max |u| exceeds this many reference speeds,
   // sqrt(2 p_in / rho) (pressure_drop) or U (uniform_stream); 0: never
   double blow_up_speed = 20;
@@ -113,7 +129,8 @@ struct CrossFlowSample {
   double outlet_backflow_y = 0;   // ∮_outlet (beta rho/2)|min(w·n,0)| u_y dA (header) [N]
   double flow_rate = 0;           // through the outlet [m^3/s]
   double max_velocity = 0;        // [m/s]
-  double max_courant = 0;         // max over the cells of |u| dt / h_K
+  std::array<double, 3> max_velocity_at{}; // centre of the cell with max |u| [m]
+  double max_courant = 0;                  // max over the cells of |u| dt / h_K
   unsigned linear_iterations = 0;
   std::vector<std::array<double, 3>> bead_force; // every bead's force (consistent reaction) [N]
 };
@@ -133,6 +150,7 @@ struct CrossFlowResult {
   std::array<double, 3> wall_force{};                // surface integral over side + end walls [N]
   std::array<double, 3> wall_reaction{};             // consistent reaction on the walls [N]
   double max_velocity = 0, mean_outlet_velocity = 0; // [m/s]
+  std::array<double, 3> max_velocity_at{};           // centre of the cell with max |u| [m]
   double flow_rate = 0;                              // through the outlet [m^3/s]
   double inlet_area = 0;                             // [m^2]
   double convective_flux = 0; // ∫ rho (u·∇u)_y dV = net y-momentum outflow [N]

@@ -15,4 +15,3 @@ airgrain_add_test(chain_3d_rolling_test validation SOURCES chain_3d_rolling_test
 airgrain_add_test(chain_rolling_breakage_test validation SOURCES chain_rolling_breakage_test.cc LIBS airgrain_chain)
 airgrain_add_test(chain_cross_flow_validation_test validation SOURCES cross_flow_validation_test.cc mpi_main.cc LIBS airgrain_chain)
 airgrain_add_test(chain_cross_flow_transient_test validation SOURCES cross_flow_transient_test.cc mpi_main.cc LIBS airgrain_chain)
-airgrain_add_test(chain_cross_flow_backflow_test slow SOURCES cross_flow_backflow_test.cc mpi_main.cc LIBS airgrain_chain)

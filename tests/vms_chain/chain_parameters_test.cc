@@ -83,10 +83,13 @@ TEST(ChainParameters, TimeDependentCrossFlow) {
        "Air load/Cross flow/time scheme=bdf2", "Air load/Cross flow/time step=5e-6",
        "Air load/Cross flow/end time=2e-4", "Air load/Cross flow/average from=0.25",
        "Air load/Cross flow/stabilization=none", "Air load/Cross flow/initial state=stokes",
-       "Air load/Cross flow/backflow stabilization=0.5", "Air load/Cross flow/blow-up speed=0"});
+       "Air load/Cross flow/backflow stabilization=0.5", "Air load/Cross flow/blow-up speed=0",
+       "Air load/Cross flow/advection form=skew-symmetric"});
   const CrossFlowSettings& c = p.cross_flow;
   EXPECT_DOUBLE_EQ(c.backflow_stabilization, 0.5);
   EXPECT_DOUBLE_EQ(c.blow_up_speed, 0);
+  EXPECT_TRUE(c.skew_symmetric_advection);
+  EXPECT_THROW(parse({"Air load/Cross flow/advection form=rotational"}), InputError);
   EXPECT_THROW(parse({"Air load/Cross flow/backflow stabilization=-1"}), InputError);
   EXPECT_THROW(parse({"Air load/Cross flow/blow-up speed=-2"}), InputError);
   EXPECT_EQ(c.time_scheme, CrossFlowTimeScheme::bdf2);

@@ -184,29 +184,33 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
 // above; the term resists the inflow, so it has the sign of the drive (here -y) and, at beta = 1,
 // the size rho/2 ∮|u·n| u_y dA of the kinetic energy flux it removes.
 TEST(CrossFlowTransient, MomentumBalanceWithAirEnteringThroughTheOutlet) {
-  CrossFlowSettings s = three_bead_channel(2, 0.5);
-  s.slip_side_walls = false;
-  s.inlet_pressure = -20;
-  s.time_step = 5e-6, s.end_time = 2e-5, s.average_from = 0.5;
-  CrossFlow flow(s);
-  const CrossFlowResult& res = flow.solve();
-  ASSERT_TRUE(res.converged) << res.message;
-  const double dpa = s.inlet_pressure * res.inlet_area;
-  for (const CrossFlowSample& h : res.history) {
-    const double balance =
-        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux + h.outlet_backflow_y) /
-        dpa;
-    std::printf("t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
-                "backflow %.3e N, balance %.8f, flow rate %.3e m^3/s\n",
-                h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux,
-                h.outlet_backflow_y, balance, h.flow_rate);
-    // 2e-5: as above (FGMRES tolerance)
-    EXPECT_NEAR(balance, 1.0, 2e-5) << "t " << h.time;
-    EXPECT_LT(h.flow_rate, 0); // air enters through the outlet
+  // both advection forms: the skew-symmetric one's (rho/2)(div w) u·v is counted with the advection
+  for (const bool skew : {false, true}) {
+    CrossFlowSettings s = three_bead_channel(2, 0.5);
+    s.slip_side_walls = false;
+    s.inlet_pressure = -20;
+    s.skew_symmetric_advection = skew;
+    s.time_step = 5e-6, s.end_time = 2e-5, s.average_from = 0.5;
+    CrossFlow flow(s);
+    const CrossFlowResult& res = flow.solve();
+    ASSERT_TRUE(res.converged) << res.message;
+    const double dpa = s.inlet_pressure * res.inlet_area;
+    for (const CrossFlowSample& h : res.history) {
+      const double balance = (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux +
+                              h.outlet_backflow_y) /
+                             dpa;
+      std::printf("%s: t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
+                  "backflow %.3e N, balance %.8f, flow rate %.3e m^3/s\n",
+                  skew ? "skew-symmetric" : "convective", h.time, h.bead_force_y, h.wall_force_y,
+                  h.inertia_y, h.convective_flux, h.outlet_backflow_y, balance, h.flow_rate);
+      // 2e-5: as above (FGMRES tolerance)
+      EXPECT_NEAR(balance, 1.0, 2e-5) << "t " << h.time << (skew ? ", skew-symmetric" : "");
+      EXPECT_LT(h.flow_rate, 0); // air enters through the outlet
+    }
+    // from the second step on w = 2u^n - u^(n-1) is not zero, the term acts and resists the inflow
+    const CrossFlowSample& last = res.history.back();
+    EXPECT_LT(last.outlet_backflow_y, 0);
+    // without the term the balance misses it: its share is well above the FGMRES tolerance
+    EXPECT_GT(std::abs(last.outlet_backflow_y / dpa), 1e-4);
   }
-  // from the second step on w = 2u^n - u^(n-1) is not zero, the term acts and resists the inflow
-  const CrossFlowSample& last = res.history.back();
-  EXPECT_LT(last.outlet_backflow_y, 0);
-  // without the term the balance misses it: its share is well above the FGMRES tolerance
-  EXPECT_GT(std::abs(last.outlet_backflow_y / dpa), 1e-4);
 }
