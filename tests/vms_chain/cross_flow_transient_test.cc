@@ -128,6 +128,23 @@ CrossFlowSettings three_bead_channel(double y_hi_over_sigma, double h_bead_over_
   s.time_scheme = CrossFlowTimeScheme::bdf2;
   return s;
 }
+// The y momentum balance of every step, (beads + walls + inertia + convective + backflow) / Delta p
+// A, printed and checked. 2e-5: FGMRES stops at a relative residual of 1e-7 of the right-hand side,
+// which holds rho h / alpha ~ the air's momentum; the balance is otherwise exact algebra of the
+// scheme.
+void expect_momentum_balance(const CrossFlowResult& res, double dpa, const char* label) {
+  for (const CrossFlowSample& h : res.history) {
+    const double balance =
+        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux + h.outlet_backflow_y) /
+        dpa;
+    std::printf("%s: t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
+                "backflow %.3e N, balance %.8f, max |u| %.3f m/s, flow rate %.3e m^3/s, %u "
+                "FGMRES iterations\n",
+                label, h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux,
+                h.outlet_backflow_y, balance, h.max_velocity, h.flow_rate, h.linear_iterations);
+    EXPECT_NEAR(balance, 1.0, 2e-5) << label << ", t " << h.time;
+  }
+}
 } // namespace
 
 // The blow-up guard stops a Navier–Stokes march whose max |u| exceeds `blow_up_speed` Bernoulli
@@ -158,18 +175,7 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
   const CrossFlowResult& res = flow.solve();
   ASSERT_TRUE(res.converged) << res.message;
   const double dpa = s.inlet_pressure * res.inlet_area;
-  // 2e-5: FGMRES stops at a relative residual of 1e-7 of the right-hand side, which holds
-  // rho h / alpha ~ the air's momentum; the balance is otherwise exact algebra of the scheme.
-  for (const CrossFlowSample& h : res.history) {
-    const double balance =
-        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux + h.outlet_backflow_y) /
-        dpa;
-    std::printf("t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
-                "balance %.8f, max |u| %.3f m/s, %u FGMRES iterations\n",
-                h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux, balance,
-                h.max_velocity, h.linear_iterations);
-    EXPECT_NEAR(balance, 1.0, 2e-5) << "t " << h.time;
-  }
+  expect_momentum_balance(res, dpa, "starting flow");
   // The first step (5 us, the viscous time of the cell layer near the beads is ~ (0.4 r)^2 / nu
   // ~ 20 us): the air still accelerates, so the inertia carries more than half of Delta p A.
   EXPECT_GT(res.history.front().inertia_y / dpa, 0.5);
@@ -195,18 +201,9 @@ TEST(CrossFlowTransient, MomentumBalanceWithAirEnteringThroughTheOutlet) {
     const CrossFlowResult& res = flow.solve();
     ASSERT_TRUE(res.converged) << res.message;
     const double dpa = s.inlet_pressure * res.inlet_area;
-    for (const CrossFlowSample& h : res.history) {
-      const double balance = (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux +
-                              h.outlet_backflow_y) /
-                             dpa;
-      std::printf("%s: t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
-                  "backflow %.3e N, balance %.8f, flow rate %.3e m^3/s\n",
-                  skew ? "skew-symmetric" : "convective", h.time, h.bead_force_y, h.wall_force_y,
-                  h.inertia_y, h.convective_flux, h.outlet_backflow_y, balance, h.flow_rate);
-      // 2e-5: as above (FGMRES tolerance)
-      EXPECT_NEAR(balance, 1.0, 2e-5) << "t " << h.time << (skew ? ", skew-symmetric" : "");
-      EXPECT_LT(h.flow_rate, 0); // air enters through the outlet
-    }
+    expect_momentum_balance(res, dpa, skew ? "skew-symmetric" : "convective");
+    for (const CrossFlowSample& h : res.history)
+      EXPECT_LT(h.flow_rate, 0) << "t " << h.time; // air enters through the outlet
     // from the second step on w = 2u^n - u^(n-1) is not zero, the term acts and resists the inflow
     const CrossFlowSample& last = res.history.back();
     EXPECT_LT(last.outlet_backflow_y, 0);
