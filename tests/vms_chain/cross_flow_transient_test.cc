@@ -181,6 +181,21 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
   EXPECT_GT(res.history.front().inertia_y / dpa, 0.5);
   // ... and its share falls as the wall and bead shear build up.
   EXPECT_LT(res.history.back().inertia_y, res.history.front().inertia_y);
+
+  // The total-pressure inlet (header): the inlet's face term (rho/2)|w·n| u·v joins the balance
+  // (reported with the backflow term); it resists the entering air, so it is positive along y,
+  // and it is the dynamic pressure of the entering air over the inlet, at most (rho/2) u_max^2 A.
+  CrossFlowSettings t = s;
+  t.inlet_total_pressure = true;
+  t.end_time = 2e-5;
+  CrossFlow total(t);
+  const CrossFlowResult& rt = total.solve();
+  ASSERT_TRUE(rt.converged) << rt.message;
+  expect_momentum_balance(rt, dpa, "total-pressure inlet");
+  const CrossFlowSample& last = rt.history.back();
+  EXPECT_GT(last.outlet_backflow_y, 0);
+  EXPECT_LT(last.outlet_backflow_y,
+            0.5 * t.density * last.max_velocity * last.max_velocity * rt.inlet_area);
 }
 
 // The outlet backflow stabilization in the momentum balance: Delta p reversed (-20 Pa at y_lo), so
