@@ -213,6 +213,16 @@ struct CrossFlow::Impl {
     result.mesh_seconds = mesh.mesh_seconds;
   }
 
+  // beta of the inflow face term (beta rho/2)|min(w·n,0)| u·v on boundary `id` (header): the
+  // outlet's backflow stabilization, 1 on the inlet when p_in is the total pressure, else 0.
+  double inflow_face_beta(unsigned id) const {
+    if (id == cross_flow_outlet) return s.backflow_stabilization;
+    if (id == cross_flow_inlet && s.inlet_total_pressure &&
+        s.drive == CrossFlowDrive::pressure_drop)
+      return 1.0;
+    return 0.0;
+  }
+
   // The cell matrix and right-hand side of the Oseen system linearized as `lin` says (advection
   // velocity w at the quadrature points, zero for Stokes; the time-step terms and SUPG); pressure
   // mass matrix in `mp`.
@@ -318,7 +328,7 @@ struct CrossFlow::Impl {
       }
     }
     if (!cell->at_boundary()) return;
-    const double load = lin.load, beta = s.backflow_stabilization;
+    const double load = lin.load;
     const unsigned nd = fe.n_dofs_per_cell();
     std::vector<Tensor<1, 3>> wf(ffv.n_quadrature_points);
     for (const unsigned fi : cell->face_indices()) {
@@ -330,13 +340,8 @@ struct CrossFlow::Impl {
           for (unsigned i = 0; i < nd; ++i)
             f(i) += load * s.inlet_pressure * ffv[vel].value(i, iq)[1] * ffv.JxW(iq);
       }
-      // the inflow face term: on the outlet where air re-enters (backflow stabilization), and on
-      // the inlet too when p_in is the total pressure (inlet_total_pressure)
-      if (((id == cross_flow_outlet && beta > 0) ||
-           (id == cross_flow_inlet && s.inlet_total_pressure &&
-            s.drive == CrossFlowDrive::pressure_drop)) &&
-          w) {
-        const double b_face = id == cross_flow_outlet ? beta : 1.0;
+      const double b_face = inflow_face_beta(id);
+      if (b_face > 0 && w) {
         // backflow stabilization (header): (beta rho / 2) |min(w·n, 0)| u·v on the outlet
         ffv.reinit(cell, fi);
         ffv[vel].get_function_values(*w, wf);
@@ -602,10 +607,8 @@ struct CrossFlow::Impl {
         ffv[vel].get_function_values(solution, uq);
         ffv[vel].get_function_symmetric_gradients(solution, eq);
         ffv[pre].get_function_values(solution, pq);
-        const bool backflow = lin.w && ((id == cross_flow_outlet && s.backflow_stabilization > 0) ||
-                                        (id == cross_flow_inlet && s.inlet_total_pressure &&
-                                         s.drive == CrossFlowDrive::pressure_drop));
-        const double b_face = id == cross_flow_outlet ? s.backflow_stabilization : 1.0;
+        const double b_face = inflow_face_beta(id);
+        const bool backflow = lin.w && b_face > 0;
         if (backflow) ffv[vel].get_function_values(*lin.w, wq);
         for (unsigned iq = 0; iq < fquad.size(); ++iq) {
           const Tensor<1, 3> n = ffv.normal_vector(iq); // out of the air
