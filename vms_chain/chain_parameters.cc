@@ -112,7 +112,8 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "of it (average from)");
   prm.declare_entry("time step", "2e-6", Patterns::Double(1e-12),
                     "dt of the time-dependent solve [s] (implicit: no stability limit, the "
-                    "Courant number max |u| dt / h_K is reported)");
+                    "Courant number max |u| dt / h_K is reported); the first pseudo time step of "
+                    "the pseudo-transient steady solve");
   prm.declare_entry("end time", "1e-3", Patterns::Double(1e-12),
                     "Air time simulated by the time-dependent solve [s]");
   prm.declare_entry("average from", "0.5", Patterns::Double(0, 1),
@@ -144,8 +145,9 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "air accelerating after Delta p is switched on; linear between the steps, the "
                     "last value after the end time); the run reports t_chain for both");
   prm.declare_entry("initial state", "rest", Patterns::Selection("rest|stokes"),
-                    "Time-dependent solve: the air at rest with the pressure difference switched "
-                    "on at t = 0, or the Stokes flow of the full load");
+                    "Time-dependent and pseudo-transient solves: the air at rest with the "
+                    "pressure difference switched on at t = 0, or the Stokes flow of the full "
+                    "load");
   prm.declare_entry(
       "inlet length", "2", Patterns::Double(0.6, 100),
       "Distance from the chain axis to the inlet plane y = -L_in, in diameters sigma");
@@ -180,6 +182,21 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "the Stokes solution at the lowest); each: one Picard step, then Newton");
   prm.declare_entry("continuation ratio", "5", Patterns::Double(1, 1000),
                     "r, the load ratio between continuation levels");
+  prm.declare_entry("steady method", "continuation",
+                    Patterns::Selection("continuation|pseudo-transient"),
+                    "Steady Navier-Stokes: continuation on the load with Picard then Newton steps "
+                    "(converges up to about 1 Pa on the paper's chain), or pseudo-transient "
+                    "continuation: backward-Euler steps in a pseudo time, Newton-linearized, the "
+                    "pseudo time step growing as the steady residual falls from the first one, "
+                    "Cross flow/time step (vms_chain/cross_flow.h; reaches 20 Pa, docs/chain.md "
+                    "§7d)");
+  prm.declare_entry("steady tolerance", "1e-8", Patterns::Double(1e-14, 1e-1),
+                    "Pseudo-transient: converged when the steady residual is below this times "
+                    "that of the initial state");
+  prm.declare_entry("pseudo steps", "200", Patterns::Integer(1, 100000),
+                    "Pseudo-transient: most pseudo time steps; the run fails (exit 3) above");
+  prm.declare_entry("largest pseudo time step", "1e-2", Patterns::Double(1e-12),
+                    "Pseudo-transient: the pseudo time step never exceeds this [s]");
   prm.leave_subsection();
   prm.leave_subsection();
 
@@ -372,6 +389,12 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     c.picard_tolerance = prm.get_double("picard tolerance");
     c.continuation_steps = unsigned(prm.get_integer("continuation steps"));
     c.continuation_ratio = prm.get_double("continuation ratio");
+    c.steady_method = prm.get("steady method") == "pseudo-transient"
+                          ? CrossFlowSteadyMethod::pseudo_transient
+                          : CrossFlowSteadyMethod::continuation;
+    c.steady_tolerance = prm.get_double("steady tolerance");
+    c.max_pseudo_steps = unsigned(prm.get_integer("pseudo steps"));
+    c.max_pseudo_time_step = prm.get_double("largest pseudo time step");
     c.time_scheme =
         prm.get("time scheme") == "bdf2" ? CrossFlowTimeScheme::bdf2 : CrossFlowTimeScheme::steady;
     c.time_step = prm.get_double("time step");
@@ -383,6 +406,13 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     c.blow_up_speed = prm.get_double("blow-up speed");
     c.skew_symmetric_advection = prm.get("advection form") == "skew-symmetric";
     c.inlet_total_pressure = prm.get("inlet pressure") == "total";
+    if (air_load == AirLoadModel::cross_flow && !c.stokes &&
+        c.time_scheme == CrossFlowTimeScheme::steady &&
+        c.steady_method == CrossFlowSteadyMethod::pseudo_transient &&
+        !(c.time_step <= c.max_pseudo_time_step))
+      reject_parameter(file, "Air load/Cross flow/time step", text(c.time_step),
+                       "at most the largest pseudo time step " + text(c.max_pseudo_time_step) +
+                           " s (pseudo-transient: the first pseudo time step)");
     cross_flow_load_in_time = prm.get("load in time") == "history";
     if (air_load == AirLoadModel::cross_flow && cross_flow_load_in_time &&
         c.time_scheme != CrossFlowTimeScheme::bdf2)

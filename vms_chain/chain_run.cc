@@ -353,8 +353,10 @@ int ChainRun::run_chain_study() {
       }
     }
     const int n = p_.dynamics.n_beads;
-    // the per-step history of the time-dependent flow (the load as the air builds up)
-    for (const CrossFlowSample& h : fr.history) {
+    // the per-step history of the time-dependent flow (the load as the air builds up; the
+    // pseudo steps of a steady solve are not a history in time)
+    for (const CrossFlowSample& h :
+         fr.pseudo_steps > 0 ? std::vector<CrossFlowSample>{} : fr.history) {
       history_times.push_back(h.time);
       std::vector<Vec3> f;
       for (const auto& b : h.bead_force) f.push_back({b[0], b[1], b[2]});
@@ -383,8 +385,18 @@ int ChainRun::run_chain_study() {
       const CrossFlowSample& last = fr.history.back();
       figure("cross_flow_force_balance",
              (last.bead_force_y + last.wall_force_y + last.convective_flux + last.inertia_y +
-              last.outlet_backflow_y) /
+              last.outlet_backflow_y + last.inlet_dynamic_y) /
                  (p_.dynamics.pressure_difference * fr.inlet_area));
+      figure("cross_flow_last_step_inlet_dynamic_y_N", last.inlet_dynamic_y);
+    }
+    if (fr.pseudo_steps > 0) {
+      // the steady state by pseudo-transient continuation
+      figure("cross_flow_pseudo_steps", fr.pseudo_steps);
+      figure("cross_flow_steady_residual", fr.steady_residual);
+      figure("cross_flow_last_pseudo_time_step_s", fr.history.back().time_step);
+      figure("cross_flow_last_step_inertia_y_N", fr.history.back().inertia_y);
+    } else if (!fr.history.empty()) {
+      const CrossFlowSample& last = fr.history.back();
       figure("cross_flow_time_steps", fr.time_steps);
       figure("cross_flow_averaged_steps", fr.averaged_steps);
       figure("cross_flow_max_courant", fr.max_courant);

@@ -81,6 +81,13 @@ struct Linearization {
   const BlockVec* history = nullptr;
   double time_step = 0;
   bool supg = false;
+  // pseudo-transient steady solve: tau of the steady flow (no (2/dt)^2 term), so that the
+  // converged state does not depend on the pseudo time step
+  bool steady_tau = false;
+  // > 0 (pseudo-transient, inexact Newton): FGMRES stops when the residual of the linear system
+  // falls below this times its value at the initial guess (the steady residual), or below
+  // `residual_floor`, not at the default relative tolerance on the right-hand side
+  double residual_reduction = 0, residual_floor = 0;
 };
 
 // Eq. of the header: h_K = (6|K|/pi)^(1/3) / degree, the P2 velocity's length scale.
@@ -139,6 +146,12 @@ struct CrossFlow::Impl {
   }
 
   unsigned n_beads() const { return unsigned(s.geometry.centres.size()); }
+  // the time-dependent solve, or the pseudo-transient steady one (their systems have a mass term
+  // and the Cahouet–Chabard Schur part)
+  bool uses_time_steps() const {
+    return s.time_scheme == CrossFlowTimeScheme::bdf2 ||
+           (!s.stokes && s.steady_method == CrossFlowSteadyMethod::pseudo_transient);
+  }
 
   void setup() {
     mesh = make_cross_flow_mesh(s.geometry, tria);
@@ -191,7 +204,7 @@ struct CrossFlow::Impl {
         coupling[i][j] = (i == 3 && j == 3) ? DoFTools::always : DoFTools::none;
     DoFTools::make_sparsity_pattern(dof, coupling, msp, constraints, false);
     mass.reinit(msp);
-    if (s.time_scheme == CrossFlowTimeScheme::bdf2) {
+    if (uses_time_steps()) {
       ComponentMask pm(4, false);
       pm.set(3, true);
       pressure_constraints.clear();
@@ -274,7 +287,8 @@ struct CrossFlow::Impl {
       double tau = 0;
       if (supg) {
         const double wn = wq[iq].norm();
-        const double t_dt = 2 / lin.time_step, t_adv = 2 * wn / hk, t_vis = 4 * nu / (hk * hk);
+        const double t_dt = lin.steady_tau ? 0.0 : 2 / lin.time_step, t_adv = 2 * wn / hk,
+                     t_vis = 4 * nu / (hk * hk);
         tau = 1 / std::sqrt(t_dt * t_dt + t_adv * t_adv + 9 * t_vis * t_vis);
       }
       for (unsigned a = 0; a < nu_s; ++a) {
@@ -407,7 +421,10 @@ struct CrossFlow::Impl {
     ++result.amg_builds;
   }
 
-  unsigned assemble_and_solve(const Linearization& lin, const BlockVec* guess = nullptr) {
+  // `residual`: when given, ||K x0 - f|| over the unconstrained rows of the assembled system at
+  // the initial guess x0 (pseudo-transient steps: the steady residual of x0, header).
+  unsigned assemble_and_solve(const Linearization& lin, const BlockVec* guess = nullptr,
+                              double* residual = nullptr) {
     const BlockVec* w = lin.w;
     current = lin;
     // the pressure mass matrix and its ILU do not change: assembled with the first system
@@ -464,12 +481,24 @@ struct CrossFlow::Impl {
     else if (w)
       x = *w;
     constraints.set_zero(x);
+    double r_guess = 0;
+    if (residual || lin.residual_reduction > 0) {
+      BlockVec r(partition, MPI_COMM_WORLD);
+      matrix.vmult(r, x);
+      r -= rhs;
+      constraints.set_zero(r);
+      r_guess = r.l2_norm();
+      if (residual) *residual = r_guess;
+    }
     // Every nonlinear (Picard/Newton) step and every time step is solved to max(linear_tolerance,
     // nonlinear_linear_tolerance): the iteration, or the time discretization error, is larger; the
     // steady Stokes solve uses linear_tolerance.
     const double tol = w || lin.history ? std::max(s.linear_tolerance, s.nonlinear_linear_tolerance)
                                         : s.linear_tolerance;
-    SolverControl control(s.max_linear_iterations, tol * rhs.l2_norm());
+    SolverControl control(s.max_linear_iterations,
+                          lin.residual_reduction > 0
+                              ? std::max(lin.residual_reduction * r_guess, lin.residual_floor)
+                              : tol * rhs.l2_norm());
     SolverFGMRES<BlockVec> gmres(control, SolverFGMRES<BlockVec>::AdditionalData(150));
     const BlockVec x0 = x;
     try {
@@ -544,11 +573,11 @@ struct CrossFlow::Impl {
     Vector<double> f(nd), x(nd), r(nd);
     std::vector<types::global_dof_index> idx(nd);
     std::vector<Tensor<1, 3>> uq(fquad.size()), uv(quad.size()), wv(quad.size()), hv(quad.size());
-    std::vector<Tensor<2, 3>> gv(quad.size());
+    std::vector<Tensor<2, 3>> gv(quad.size()), gw(quad.size());
     std::vector<SymmetricTensor<2, 3>> eq(fquad.size());
     std::vector<double> pq(fquad.size());
     std::vector<Tensor<1, 3>> wq(fquad.size());
-    result.outlet_backflow = 0;
+    result.outlet_backflow = 0, result.inlet_dynamic = 0;
     result.max_velocity = 0, result.convective_flux = 0, result.flow_rate = 0,
     result.inlet_area = 0, result.inertia = 0;
     double courant = 0;
@@ -562,12 +591,16 @@ struct CrossFlow::Impl {
       if (lin.w) fv[vel].get_function_values(*lin.w, wv);
       if (lin.history) fv[vel].get_function_values(*lin.history, hv);
       if (skew) fv[vel].get_function_divergences(*lin.w, dv);
+      if (lin.w && lin.newton) fv[vel].get_function_gradients(*lin.w, gw);
       double cell_max = 0;
       for (unsigned iq = 0; iq < quad.size(); ++iq) {
         cell_max = std::max(cell_max, uv[iq].norm());
         // the advection of the solved system: (w·∇)u (steady Newton: w = u at convergence)
         if (lin.w) result.convective_flux += s.density * (gv[iq] * wv[iq])[1] * fv.JxW(iq);
         if (skew) result.convective_flux += 0.5 * s.density * dv[iq] * uv[iq][1] * fv.JxW(iq);
+        // Newton's linearization about w: + rho ((u - w)·∇)w, zero at convergence
+        if (lin.w && lin.newton)
+          result.convective_flux += s.density * (gw[iq] * (uv[iq] - wv[iq]))[1] * fv.JxW(iq);
         if (lin.history)
           result.inertia += s.density * (lin.alpha * uv[iq] - hv[iq])[1] * fv.JxW(iq);
       }
@@ -616,7 +649,8 @@ struct CrossFlow::Impl {
           if (id == cross_flow_outlet) result.flow_rate += uq[iq] * n * da;
           // the backflow stabilization's traction on the outlet (y), (beta rho/2)|min(w·n,0)| u_y
           if (backflow && wq[iq] * n < 0)
-            result.outlet_backflow += -0.5 * b_face * s.density * (wq[iq] * n) * uq[iq][1] * da;
+            (id == cross_flow_outlet ? result.outlet_backflow : result.inlet_dynamic) +=
+                -0.5 * b_face * s.density * (wq[iq] * n) * uq[iq][1] * da;
           if (id == cross_flow_inlet) result.inlet_area += da;
           // force of the air on the solid: ∮ sigma n_b, n_b = -n
           const Tensor<1, 3> fp = pq[iq] * n * da, fvis = -2 * s.viscosity * (eq[iq] * n) * da;
@@ -647,6 +681,11 @@ struct CrossFlow::Impl {
       const unsigned levels = s.stokes ? 1 : std::max(1u, s.continuation_steps);
       if (s.time_scheme == CrossFlowTimeScheme::bdf2) {
         march();
+        finish(t0);
+        return;
+      }
+      if (!s.stokes && s.steady_method == CrossFlowSteadyMethod::pseudo_transient) {
+        pseudo_transient();
         finish(t0);
         return;
       }
@@ -711,6 +750,143 @@ struct CrossFlow::Impl {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // After a solved step: the reactions and flow figures, one history sample (time, step, FGMRES
+  // iterations, the steady residual of a pseudo step); false (with the message) when the flow
+  // is no longer finite or the blow-up guard trips.
+  bool record_step(double time, double step, unsigned its, const char* kind,
+                   double steady_residual = 0) {
+    const auto t_forces = std::chrono::steady_clock::now();
+    forces();
+    result.force_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_forces).count();
+    const unsigned nb = n_beads();
+    CrossFlowSample smp;
+    smp.time = time;
+    for (unsigned b = 0; b < nb; ++b) {
+      smp.bead_force_y += result.bead_force[b].total[1];
+      smp.bead_force.push_back(result.bead_force[b].total);
+    }
+    smp.first_bead_force_y = result.bead_force.front().total[1];
+    smp.middle_bead_force_y = result.bead_force[nb / 2].total[1];
+    smp.wall_force_y = result.wall_reaction[1];
+    smp.inertia_y = result.inertia;
+    smp.convective_flux = result.convective_flux;
+    smp.outlet_backflow_y = result.outlet_backflow;
+    smp.inlet_dynamic_y = result.inlet_dynamic;
+    smp.flow_rate = result.flow_rate;
+    smp.max_velocity = result.max_velocity;
+    smp.max_velocity_at = result.max_velocity_at;
+    smp.max_courant = last_courant;
+    smp.linear_iterations = its;
+    smp.time_step = step;
+    smp.steady_residual = steady_residual;
+    result.history.push_back(smp);
+    if (s.verbose)
+      std::fprintf(
+          stderr,
+          "cross flow: %s, step %zu, t %.4g s, dt %.3g s, %u FGMRES iterations, bead force %.4g "
+          "N, max |u| %.4g m/s at (%.0f, %.0f, %.0f) um, Courant %.3g, steady residual "
+          "%.3g (so far: assembly %.1f s, AMG %.1f s [%u], FGMRES %.1f s, forces %.1f s)\n",
+          kind, result.history.size(), smp.time, step, its, smp.bead_force_y, smp.max_velocity,
+          1e6 * smp.max_velocity_at[0], 1e6 * smp.max_velocity_at[1], 1e6 * smp.max_velocity_at[2],
+          last_courant, steady_residual, result.assembly_seconds, result.amg_seconds,
+          result.amg_builds, result.krylov_seconds, result.force_seconds);
+    if (!std::isfinite(smp.bead_force_y) || !std::isfinite(smp.max_velocity)) {
+      result.message = std::string("the ") + kind + " blew up at t = " + std::to_string(smp.time);
+      return false;
+    }
+    // the blow-up guard (Navier–Stokes): the Bernoulli speed sqrt(2 p_in / rho) bounds the
+    // steady speeds a pressure difference drives; far above it the march is unstable
+    if (!s.stokes && s.blow_up_speed > 0) {
+      const double ref = s.drive == CrossFlowDrive::pressure_drop
+                             ? std::sqrt(2 * std::abs(s.inlet_pressure) / s.density)
+                             : std::abs(s.stream_velocity);
+      if (smp.max_velocity > s.blow_up_speed * ref) {
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "the Navier-Stokes %s went unstable at t = %.6g s: max |u| = %.4g m/s at "
+                      "(%.4g, %.4g, %.4g) m exceeds %.3g x the reference speed %.4g m/s (Cross "
+                      "flow/blow-up speed)",
+                      kind, smp.time, smp.max_velocity, smp.max_velocity_at[0],
+                      smp.max_velocity_at[1], smp.max_velocity_at[2], s.blow_up_speed, ref);
+        result.message = buf;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Steady Navier–Stokes by pseudo-transient continuation (header).
+  void pseudo_transient() {
+    if (s.start_from_stokes) {
+      result.linear_iterations += assemble_and_solve(Linearization{});
+    } else {
+      solution = 0;
+      constraints.distribute(solution);
+    }
+    BlockVec u_k = solution;
+    history.reinit(solution);
+    const double dtau0 = s.time_step;
+    double r0 = 0, c = 1, tau = 0, eta_ratio = 1;
+    unsigned failures = 0;
+    result.converged = false;
+    while (result.pseudo_steps < s.max_pseudo_steps) {
+      // dtau_k = dtau_0 (R_0/R_k) c, rounded down to dtau_0 2^n, capped (header); R_k is known
+      // only after the assembly, so the step's dtau is that of R_(k-1) (SER with one step lag)
+      const double ratio = result.steady_residual > 0 ? c / result.steady_residual : c;
+      const double dtau =
+          std::min(dtau0 * std::exp2(std::floor(std::log2(ratio) + 1e-9)), s.max_pseudo_time_step);
+      Linearization lin;
+      lin.alpha = 1 / dtau;
+      history = u_k;
+      history *= 1 / dtau;
+      lin.history = &history;
+      lin.time_step = dtau;
+      lin.steady_tau = true;
+      lin.supg = s.supg;
+      lin.w = &u_k;
+      lin.newton = true;
+      // inexact Newton (Eisenstat & Walker 1996, choice 2): the linear residual reduced by
+      // eta = 0.9 (R_k / R_(k-1))^2 within [1e-4, 0.1], and at least to a tenth of the target
+      lin.residual_reduction = std::clamp(0.9 * eta_ratio * eta_ratio, 1e-4, 0.1);
+      lin.residual_floor = 0.1 * s.steady_tolerance * r0;
+      double r = 0;
+      unsigned its = 0;
+      try {
+        its = assemble_and_solve(lin, &u_k, &r);
+      } catch (const SolverControl::NoConvergence& e) {
+        // the step is redone with a quarter of the pseudo time step
+        if (++failures > 8) throw;
+        c *= 0.25;
+        if (s.verbose)
+          std::fprintf(stderr,
+                       "cross flow: pseudo step with dtau %.3g s: FGMRES failed (%u "
+                       "iterations); dtau x 1/4\n",
+                       dtau, e.last_step);
+        solution = u_k;
+        continue;
+      }
+      result.linear_iterations += its;
+      if (r0 == 0) r0 = std::max(r, 1e-300);
+      if (result.pseudo_steps > 0) eta_ratio = std::min(1.0, r / r0 / result.steady_residual);
+      result.steady_residual = r / r0;
+      // the pseudo time step stops growing (c halved) when FGMRES needs more than a quarter of
+      // its iteration limit: a failed step costs the whole limit
+      if (its > s.max_linear_iterations / 4) c *= 0.5;
+      ++result.pseudo_steps;
+      tau += dtau;
+      if (!record_step(tau, dtau, its, "pseudo-transient solve", result.steady_residual)) return;
+      if (result.steady_residual < s.steady_tolerance) {
+        result.converged = true;
+        return;
+      }
+      u_k = solution;
+    }
+    result.message = "the pseudo-transient steady solve did not converge in " +
+                     std::to_string(s.max_pseudo_steps) + " pseudo steps (relative residual " +
+                     std::to_string(result.steady_residual) + ")";
+  }
+
   // The time-dependent solve (header): from the air at rest (or the Stokes state) to end_time in
   // steps of dt, BDF1 then BDF2 with w = 2u^n - u^(n-1); after every step the reactions, one
   // history sample, and the running mean of the bead forces over the averaging window.
@@ -752,63 +928,10 @@ struct CrossFlow::Impl {
       result.linear_iterations += its;
       u_nm1 = u_n;
       u_n = solution;
-      const auto t_forces = std::chrono::steady_clock::now();
-      forces();
-      result.force_seconds +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_forces).count();
-      CrossFlowSample smp;
-      smp.time = (n + 1) * dt;
-      for (unsigned b = 0; b < nb; ++b) {
-        smp.bead_force_y += result.bead_force[b].total[1];
-        smp.bead_force.push_back(result.bead_force[b].total);
-      }
-      smp.first_bead_force_y = result.bead_force.front().total[1];
-      smp.middle_bead_force_y = result.bead_force[nb / 2].total[1];
-      smp.wall_force_y = result.wall_reaction[1];
-      smp.inertia_y = result.inertia;
-      smp.convective_flux = result.convective_flux;
-      smp.outlet_backflow_y = result.outlet_backflow;
-      smp.flow_rate = result.flow_rate;
-      smp.max_velocity = result.max_velocity;
-      smp.max_velocity_at = result.max_velocity_at;
-      smp.max_courant = last_courant;
-      smp.linear_iterations = its;
-      result.history.push_back(smp);
       ++result.time_steps;
-      if (s.verbose)
-        std::fprintf(stderr,
-                     "cross flow: step %u, t %.4g s, %u FGMRES iterations, bead force %.4g N, max "
-                     "|u| %.4g m/s at (%.0f, %.0f, %.0f) um, Courant %.3g (so far: assembly %.1f "
-                     "s, AMG %.1f s [%u], "
-                     "FGMRES %.1f s, forces %.1f s)\n",
-                     n + 1, smp.time, its, smp.bead_force_y, smp.max_velocity,
-                     1e6 * smp.max_velocity_at[0], 1e6 * smp.max_velocity_at[1],
-                     1e6 * smp.max_velocity_at[2], last_courant, result.assembly_seconds,
-                     result.amg_seconds, result.amg_builds, result.krylov_seconds,
-                     result.force_seconds);
-      if (!std::isfinite(smp.bead_force_y) || !std::isfinite(smp.max_velocity)) {
-        result.message = "the time-dependent solve blew up at t = " + std::to_string(smp.time);
-        return;
-      }
-      // the blow-up guard (Navier–Stokes): the Bernoulli speed sqrt(2 p_in / rho) bounds the
-      // steady speeds a pressure difference drives; far above it the march is unstable
-      if (!s.stokes && s.blow_up_speed > 0) {
-        const double ref = s.drive == CrossFlowDrive::pressure_drop
-                               ? std::sqrt(2 * std::abs(s.inlet_pressure) / s.density)
-                               : std::abs(s.stream_velocity);
-        if (smp.max_velocity > s.blow_up_speed * ref) {
-          char buf[400];
-          std::snprintf(buf, sizeof buf,
-                        "the time-dependent Navier-Stokes solve went unstable at t = %.6g s: max "
-                        "|u| = %.4g m/s at (%.4g, %.4g, %.4g) m exceeds %.3g x the reference "
-                        "speed %.4g m/s (Cross flow/blow-up speed)",
-                        smp.time, smp.max_velocity, smp.max_velocity_at[0], smp.max_velocity_at[1],
-                        smp.max_velocity_at[2], s.blow_up_speed, ref);
-          result.message = buf;
-          return;
-        }
-      }
-      if (smp.time >= s.average_from * s.end_time - 1e-12 * s.end_time) {
+      const double time = (n + 1) * dt;
+      if (!record_step(time, dt, its, "time-dependent solve")) return;
+      if (time >= s.average_from * s.end_time - 1e-12 * s.end_time) {
         ++result.averaged_steps;
         for (unsigned b = 0; b < nb; ++b)
           for (unsigned c = 0; c < 3; ++c) {
@@ -937,18 +1060,24 @@ std::vector<std::string> write_cross_flow_pictures(const CrossFlow& flow,
 std::vector<std::string> write_cross_flow_history(const CrossFlowResult& r,
                                                   const std::string& prefix) {
   if (r.history.empty()) return {};
+  // the pseudo-transient steady solve: its history is one row per pseudo step
+  const bool pseudo = r.pseudo_steps > 0;
   const std::string csv_file = prefix + "cross_flow_history.csv";
   {
     SeriesCsv csv(csv_file,
                   {"time [s]", "F_y beads [N]", "F_y first bead [N]", "F_y middle bead [N]",
                    "F_y walls [N]", "inertia_y [N]", "convective flux_y [N]",
-                   "outlet backflow stabilization_y [N]", "flow rate [m^3/s]", "max |u| [m/s]",
-                   "max |u| at x [m]", "at y [m]", "at z [m]", "max Courant", "FGMRES iterations"});
+                   "outlet backflow stabilization_y [N]", "inlet dynamic pressure term_y [N]",
+                   "flow rate [m^3/s]", "max |u| [m/s]", "max |u| at x [m]", "at y [m]", "at z [m]",
+                   "max Courant", "FGMRES iterations", "time step [s]",
+                   "steady residual (relative)"});
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     for (const CrossFlowSample& h : r.history)
       csv.row({h.time, h.bead_force_y, h.first_bead_force_y, h.middle_bead_force_y, h.wall_force_y,
-               h.inertia_y, h.convective_flux, h.outlet_backflow_y, h.flow_rate, h.max_velocity,
-               h.max_velocity_at[0], h.max_velocity_at[1], h.max_velocity_at[2], h.max_courant,
-               double(h.linear_iterations)});
+               h.inertia_y, h.convective_flux, h.outlet_backflow_y, h.inlet_dynamic_y, h.flow_rate,
+               h.max_velocity, h.max_velocity_at[0], h.max_velocity_at[1], h.max_velocity_at[2],
+               h.max_courant, double(h.linear_iterations), h.time_step,
+               pseudo ? h.steady_residual : nan});
   }
   std::vector<double> t, beads, first, middle;
   for (const CrossFlowSample& h : r.history) {
@@ -957,14 +1086,27 @@ std::vector<std::string> write_cross_flow_history(const CrossFlowResult& r,
     first.push_back(1e6 * h.first_bead_force_y * double(r.bead_force.size()));
     middle.push_back(1e6 * h.middle_bead_force_y * double(r.bead_force.size()));
   }
-  analysis::Plot plot("AIR FORCE ON THE CHAIN ACROSS IT (Y), TIME-DEPENDENT FLOW", "TIME (MS)",
-                      "FORCE (UN)");
+  analysis::Plot plot(pseudo ? "AIR FORCE ON THE CHAIN (Y) OVER THE PSEUDO STEPS TO THE STEADY FLOW"
+                             : "AIR FORCE ON THE CHAIN ACROSS IT (Y), TIME-DEPENDENT FLOW",
+                      pseudo ? "PSEUDO TIME (MS)" : "TIME (MS)", "FORCE (UN)");
   plot.add_line(t, beads, "ALL BEADS", 0);
   plot.add_line(t, first, "END BEAD X N", 1);
   plot.add_line(t, middle, "MIDDLE BEAD X N", 2);
   const std::string png_file = prefix + "cross_flow_force_history.png";
   plot.write_png(png_file);
-  return {csv_file, png_file};
+  if (!pseudo) return {csv_file, png_file};
+  std::vector<double> step, residual;
+  for (std::size_t k = 0; k < r.history.size(); ++k) {
+    step.push_back(double(k + 1));
+    residual.push_back(r.history[k].steady_residual);
+  }
+  analysis::Plot conv("STEADY NAVIER-STOKES BY PSEUDO-TRANSIENT CONTINUATION", "PSEUDO STEP",
+                      "STEADY RESIDUAL / INITIAL");
+  conv.log_y();
+  conv.add_line(step, residual, "RESIDUAL BEFORE THE STEP", 0);
+  const std::string conv_file = prefix + "cross_flow_steady_residual.png";
+  conv.write_png(conv_file);
+  return {csv_file, png_file, conv_file};
 }
 
 } // namespace airgrain::chain

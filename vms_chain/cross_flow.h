@@ -57,6 +57,21 @@
 //   -div(2 mu eps(u)) = -mu (Δu + ∇ div u)  (second derivatives of the P2 velocity, constant
 // per affine cell).
 //
+// Steady Navier–Stokes by pseudo-transient continuation (`steady_method = pseudo_transient`;
+// Kelley & Keyes 1998; the switched evolution relaxation of Mulder & van Leer 1985): steps of
+// backward Euler in a pseudo time tau, each linearized by Newton about the current state u^k,
+//   ∫ rho (u - u^k)/dtau_k·v dV + [the steady form, Newton about w = u^k] = 0,
+// with the SUPG tau of the steady flow (no 2/dt term), so that a fixed point u = u^k is the
+// steady discrete Navier–Stokes solution whatever the dtau_k; dtau_k grows as the steady residual
+// R_k = ||K(u^k) u^k - f(u^k)|| falls: dtau_k = dtau_0 (R_0/R_k) c (c quartered after a failed
+// FGMRES, whose step is redone), rounded down to dtau_0 2^n so that the velocity-block AMG is kept
+// while dtau is, and at most max_pseudo_time_step; large dtau makes the steps Newton's. The
+// Cahouet–Chabard preconditioner keeps its rho/dtau part. Converged when R_k < tol R_0 (R_0 of
+// the initial state: the air at rest, or the Stokes flow). Unlike the continuation, it does not
+// need the steady Oseen system without the mass term to be solvable by the block preconditioner,
+// and it converges to the steady state even where the time-dependent march of the same flow is
+// unstable (Newton's fixed point does not need to be stable in time).
+//
 // Forces on bead b (on it, by the air) [N]: `total`, the consistent reaction
 //   F_k = -R(u, p; e_k phi_b),  phi_b = sum of the velocity shape functions of b's surface nodes,
 // R the momentum residual above (the discrete analogue of ∮ sigma n_b dA; exact momentum balance
@@ -76,6 +91,9 @@ enum class CrossFlowDrive { pressure_drop, uniform_stream };
 // Navier–Stokes) from `initial_state` to `end_time`, the bead forces averaged over the window
 // [average_from * end_time, end_time].
 enum class CrossFlowTimeScheme { steady, bdf2 };
+// The steady Navier–Stokes solve: continuation on the load with Picard then Newton steps (up to
+// ~1 Pa on the paper's chain), or pseudo-transient continuation (header; reaches 20 Pa).
+enum class CrossFlowSteadyMethod { continuation, pseudo_transient };
 
 struct CrossFlowSettings {
   CrossFlowGeometry geometry;
@@ -113,6 +131,14 @@ struct CrossFlowSettings {
   // Navier–Stokes march: stop as unstable when max |u| exceeds this many reference speeds,
   // sqrt(2 p_in / rho) (pressure_drop) or U (uniform_stream); 0: never
   double blow_up_speed = 20;
+  // steady Navier–Stokes (time_scheme = steady, stokes = false): the method (header)
+  CrossFlowSteadyMethod steady_method = CrossFlowSteadyMethod::continuation;
+  // pseudo-transient: the first pseudo time step is time_step; converged when the steady
+  // residual is below steady_tolerance x that of the initial state; at most max_pseudo_steps
+  // steps, the pseudo time step at most max_pseudo_time_step [s]
+  double steady_tolerance = 1e-8;
+  unsigned max_pseudo_steps = 200;
+  double max_pseudo_time_step = 1e-2;
 };
 
 // One time step of the time-dependent solve: the y components (flow direction) of the air force
@@ -127,6 +153,9 @@ struct CrossFlowSample {
   double inertia_y = 0;           // ∫ rho (du/dt)_y dV of the step [N]
   double convective_flux = 0;     // ∫ rho ((w·∇)u)_y dV [N]
   double outlet_backflow_y = 0;   // ∮_outlet (beta rho/2)|min(w·n,0)| u_y dA (header) [N]
+  double inlet_dynamic_y = 0;     // total-pressure inlet: ∮_inlet (rho/2)|min(w·n,0)| u_y dA [N]
+  double time_step = 0;           // of this step (pseudo-transient: the pseudo time step) [s]
+  double steady_residual = 0;     // pseudo-transient: of the state before the step, relative
   double flow_rate = 0;           // through the outlet [m^3/s]
   double max_velocity = 0;        // [m/s]
   std::array<double, 3> max_velocity_at{}; // centre of the cell with max |u| [m]
@@ -156,6 +185,11 @@ struct CrossFlowResult {
   double convective_flux = 0; // ∫ rho (u·∇u)_y dV = net y-momentum outflow [N]
   double inertia = 0;         // ∫ rho (du/dt)_y dV of the last step (bdf2) [N]
   double outlet_backflow = 0; // the backflow stabilization's y traction on the outlet [N]
+  double inlet_dynamic = 0;   // total-pressure inlet: the inlet face term's y traction [N]
+  // pseudo-transient steady solve: the relative steady residual of the result (the history holds
+  // one sample per pseudo step; bead_force is the converged state's, not a mean)
+  double steady_residual = 0;
+  unsigned pseudo_steps = 0;
   // bdf2: one sample per step; bead_force is then the mean over the averaging window
   std::vector<CrossFlowSample> history;
   unsigned time_steps = 0, averaged_steps = 0;

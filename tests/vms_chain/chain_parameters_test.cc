@@ -115,6 +115,48 @@ TEST(ChainParameters, TimeDependentCrossFlow) {
   EXPECT_DOUBLE_EQ(ns.cross_flow.backflow_stabilization, 1); // the default: energy-stable
 }
 
+TEST(ChainParameters, PseudoTransientSteadyCrossFlow) {
+  const std::string cf = "Air load/Cross flow/";
+  const ChainParameters p = parse({"Air load/model=cross flow", cf + "equations=navier-stokes",
+                                   cf + "steady method=pseudo-transient", cf + "time step=8e-6",
+                                   cf + "steady tolerance=1e-10", cf + "pseudo steps=77",
+                                   cf + "largest pseudo time step=5e-3"});
+  const CrossFlowSettings& c = p.cross_flow;
+  EXPECT_EQ(c.time_scheme, CrossFlowTimeScheme::steady);
+  EXPECT_EQ(c.steady_method, CrossFlowSteadyMethod::pseudo_transient);
+  EXPECT_DOUBLE_EQ(c.time_step, 8e-6);
+  EXPECT_DOUBLE_EQ(c.steady_tolerance, 1e-10);
+  EXPECT_EQ(c.max_pseudo_steps, 77u);
+  EXPECT_DOUBLE_EQ(c.max_pseudo_time_step, 5e-3);
+  EXPECT_EQ(parse({}).cross_flow.steady_method, CrossFlowSteadyMethod::continuation);
+  EXPECT_THROW(parse({cf + "steady method=newton-krylov"}), InputError);
+  EXPECT_THROW(parse({cf + "steady tolerance=0"}), InputError);
+  EXPECT_THROW(parse({cf + "pseudo steps=0"}), InputError);
+  EXPECT_THROW(parse({cf + "largest pseudo time step=-1"}), InputError);
+  // the first pseudo time step above the largest is bad input, naming the entry
+  try {
+    parse({"Air load/model=cross flow", cf + "equations=navier-stokes",
+           cf + "steady method=pseudo-transient", cf + "time step=1e-2",
+           cf + "largest pseudo time step=1e-3"});
+    FAIL() << "accepted a first pseudo time step above the largest";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Air load/Cross flow/time step"), std::string::npos)
+        << e.what();
+  }
+  // the case file of docs/chain.md §7d
+  const ChainParameters st = parse({}, std::string(AIRGRAIN_SOURCE_DIR) +
+                                           "/cases/chain_cross_flow_steady_navier_stokes.prm");
+  EXPECT_EQ(st.air_load, AirLoadModel::cross_flow);
+  EXPECT_EQ(st.cross_flow.time_scheme, CrossFlowTimeScheme::steady);
+  EXPECT_EQ(st.cross_flow.steady_method, CrossFlowSteadyMethod::pseudo_transient);
+  EXPECT_FALSE(st.cross_flow.stokes);
+  EXPECT_DOUBLE_EQ(st.cross_flow.inlet_pressure, 20);
+  // the history load needs the time-dependent flow
+  EXPECT_THROW(parse({"Air load/model=cross flow", cf + "equations=navier-stokes",
+                      cf + "steady method=pseudo-transient", cf + "load in time=history"}),
+               InputError);
+}
+
 TEST(ChainParameters, ThreeDimensionalScene) {
   const ChainParameters p = parse({"Prestress/model=3d", "Friction/law=coulomb"});
   EXPECT_EQ(p.prestress, PrestressModel::three_d);

@@ -1,6 +1,7 @@
 // Validation of the time-dependent 3D cross-flow solver (vms_chain/cross_flow.h, time scheme
-// bdf2: BDF2, extrapolated advection, SUPG, Cahouet–Chabard preconditioner). Figures and commands:
-// docs/chain.md §7c.
+// bdf2: BDF2, extrapolated advection, SUPG, Cahouet–Chabard preconditioner) and of the steady
+// Navier–Stokes solve by pseudo-transient continuation built on its steps. Figures and commands:
+// docs/chain.md §7c, §7d.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -128,20 +129,21 @@ CrossFlowSettings three_bead_channel(double y_hi_over_sigma, double h_bead_over_
   s.time_scheme = CrossFlowTimeScheme::bdf2;
   return s;
 }
-// The y momentum balance of every step, (beads + walls + inertia + convective + backflow) / Delta p
-// A, printed and checked. 2e-5: FGMRES stops at a relative residual of 1e-7 of the right-hand side,
-// which holds rho h / alpha ~ the air's momentum; the balance is otherwise exact algebra of the
-// scheme.
+// The y momentum balance of every step, (beads + walls + inertia + convective + backflow + inlet)
+// / Delta p A, printed and checked. 2e-5: FGMRES stops at a relative residual of 1e-7 of the
+// right-hand side, which holds rho h / alpha ~ the air's momentum; the balance is otherwise exact
+// algebra of the scheme.
 void expect_momentum_balance(const CrossFlowResult& res, double dpa, const char* label) {
   for (const CrossFlowSample& h : res.history) {
-    const double balance =
-        (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux + h.outlet_backflow_y) /
-        dpa;
+    const double balance = (h.bead_force_y + h.wall_force_y + h.inertia_y + h.convective_flux +
+                            h.outlet_backflow_y + h.inlet_dynamic_y) /
+                           dpa;
     std::printf("%s: t %.2e s: beads %.4e N, walls %.4e N, inertia %.4e N, convective %.3e N, "
-                "backflow %.3e N, balance %.8f, max |u| %.3f m/s, flow rate %.3e m^3/s, %u "
-                "FGMRES iterations\n",
+                "backflow %.3e N, inlet %.3e N, balance %.8f, max |u| %.3f m/s, flow rate %.3e "
+                "m^3/s, %u FGMRES iterations\n",
                 label, h.time, h.bead_force_y, h.wall_force_y, h.inertia_y, h.convective_flux,
-                h.outlet_backflow_y, balance, h.max_velocity, h.flow_rate, h.linear_iterations);
+                h.outlet_backflow_y, h.inlet_dynamic_y, balance, h.max_velocity, h.flow_rate,
+                h.linear_iterations);
     EXPECT_NEAR(balance, 1.0, 2e-5) << label << ", t " << h.time;
   }
 }
@@ -183,7 +185,7 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
   EXPECT_LT(res.history.back().inertia_y, res.history.front().inertia_y);
 
   // The total-pressure inlet (header): the inlet's face term (rho/2)|w·n| u·v joins the balance
-  // (reported with the backflow term); it resists the entering air, so it is positive along y,
+  // (reported on its own); it resists the entering air, so it is positive along y,
   // and it is the dynamic pressure of the entering air over the inlet, at most (rho/2) u_max^2 A.
   CrossFlowSettings t = s;
   t.inlet_total_pressure = true;
@@ -193,8 +195,8 @@ TEST(CrossFlowTransient, MomentumBalanceOfTheStartingFlow) {
   ASSERT_TRUE(rt.converged) << rt.message;
   expect_momentum_balance(rt, dpa, "total-pressure inlet");
   const CrossFlowSample& last = rt.history.back();
-  EXPECT_GT(last.outlet_backflow_y, 0);
-  EXPECT_LT(last.outlet_backflow_y,
+  EXPECT_GT(last.inlet_dynamic_y, 0);
+  EXPECT_LT(last.inlet_dynamic_y,
             0.5 * t.density * last.max_velocity * last.max_velocity * rt.inlet_area);
 }
 
@@ -225,4 +227,70 @@ TEST(CrossFlowTransient, MomentumBalanceWithAirEnteringThroughTheOutlet) {
     // without the term the balance misses it: its share is well above the FGMRES tolerance
     EXPECT_GT(std::abs(last.outlet_backflow_y / dpa), 1e-4);
   }
+}
+
+// Steady Navier–Stokes by pseudo-transient continuation (header): from the Stokes state at Re 20,
+// backward-Euler pseudo steps with Newton's linearization and a growing pseudo time step must
+// converge to the steady state, whose drag is the axisymmetric solver's (the limit the march
+// of the first test reaches in 30 steps of dt = a/U).
+TEST(CrossFlowTransient, PseudoTransientSteadyStateHasTheDragOfTheAxisymmetricSolverAtRe20) {
+  const double lambda = 0.2, re = 20, length = 12;
+  CrossFlowSettings s = sphere_in_tube(lambda, re, 0.3, length);
+  s.time_scheme = CrossFlowTimeScheme::steady;
+  s.steady_method = CrossFlowSteadyMethod::pseudo_transient;
+  s.start_from_stokes = true;
+  s.time_step = 1.0, s.max_pseudo_time_step = 1e3, s.steady_tolerance = 1e-8;
+  s.max_pseudo_steps = 40;
+  CrossFlow flow(s);
+  const CrossFlowResult& r = flow.solve();
+  for (const CrossFlowSample& h : r.history)
+    std::printf("  pseudo step: tau %.4g, dtau %.4g, residual %.3e, %u FGMRES iterations, drag "
+                "%.6f\n",
+                h.time, h.time_step, h.steady_residual, h.linear_iterations, h.bead_force_y);
+  ASSERT_TRUE(r.converged) << r.message;
+  const double f = r.bead_force[0].total[1];
+  const double ref = axisymmetric_drag(lambda, re, length);
+  std::printf("pseudo-transient: %u pseudo steps, %u FGMRES iterations, %.1f s; residual %.2e; "
+              "drag %.6f, axisymmetric %.6f, ratio %.5f\n",
+              r.pseudo_steps, r.linear_iterations, r.wall_seconds, r.steady_residual, f, ref,
+              f / ref);
+  EXPECT_LT(r.steady_residual, 1e-8);
+  // 2 %: as the march's steady limit in the first test (the 3D mesh against the axisymmetric Q2
+  // solution); the pseudo steps change only the path, not the steady discrete problem.
+  airgrain::testing::report_measured("cross_flow_pseudo_transient_re20_drag_over_axisymmetric",
+                                     f / ref, 1.0, 0.02, "axisymmetric solver, same tube");
+  EXPECT_NEAR(f / ref, 1.0, 0.02);
+}
+
+// The pseudo-transient steady state at the paper's 20 Pa (3 beads, 2 sigma on either side, no-slip
+// side walls): the fixed point does not depend on the pseudo time steps (steady SUPG tau; two
+// first steps a factor 4 apart give the same bead force), and it satisfies the steady momentum
+// balance, Delta p A = beads + walls + convective + backflow, with no inertia left.
+TEST(CrossFlowTransient, PseudoTransientSteadyStateAt20PaDoesNotDependOnThePseudoSteps) {
+  std::vector<double> force;
+  for (const double dtau0 : {8e-6, 3.2e-5}) {
+    CrossFlowSettings s = three_bead_channel(2, 0.6);
+    s.slip_side_walls = false;
+    s.time_scheme = CrossFlowTimeScheme::steady;
+    s.steady_method = CrossFlowSteadyMethod::pseudo_transient;
+    s.time_step = dtau0;
+    CrossFlow flow(s);
+    const CrossFlowResult& r = flow.solve();
+    ASSERT_TRUE(r.converged) << r.message;
+    const double dpa = s.inlet_pressure * r.inlet_area;
+    std::printf("dtau0 %.1e s: %u pseudo steps, %u FGMRES iterations, %.1f s, residual %.2e\n",
+                dtau0, r.pseudo_steps, r.linear_iterations, r.wall_seconds, r.steady_residual);
+    CrossFlowResult last_only = r;
+    last_only.history = {r.history.back()};
+    expect_momentum_balance(last_only, dpa, "pseudo-transient, converged");
+    // no inertia left: |rho (u - u^k) / dtau| of the last step against Delta p A; 1e-6 is 100 x
+    // the steady tolerance (the last step's change is of the order of the residual before it)
+    EXPECT_LT(std::abs(r.history.back().inertia_y / dpa), 1e-6);
+    force.push_back(r.history.back().bead_force_y);
+  }
+  std::printf("bead force: %.8e N and %.8e N, relative difference %.2e\n", force[0], force[1],
+              force[1] / force[0] - 1);
+  // 1e-6: both runs stop at a steady residual below 1e-8 of the initial one; the bead force of
+  // two converged states differs by the residual's effect, well below 1e-6.
+  EXPECT_NEAR(force[1] / force[0], 1.0, 1e-6);
 }
