@@ -88,3 +88,42 @@ TEST(NarrowThroats, OneLayerPerThroatOrTheCloudCheckRemoveTheGrowingMode) {
   EXPECT_LT(new_rule, 1.0);
   EXPECT_EQ(one_layer.cloud_seed(), 3u);
 }
+
+// The path where every try grows (moving_grains.h): with a bound no cloud can meet (a growth of
+// 1e-6 over the window), all check_tries clouds are rejected, the generation counts as
+// unresolved, and the cloud used is the least growing of the tries, rebuilt from its seed, not
+// the last one tried: of seeds 4-6 under the old throat rule, seed 6 grows (measured x1.86 over
+// the window; x0.84 for seeds 4 and 5), so the least growing is an earlier one. A restart given
+// its seed builds the same cloud.
+TEST(NarrowThroats, WhenEveryTryGrowsTheLeastGrowingCloudIsUsed) {
+  const Bed bed = settled_bed();
+  const FlowSettings fs = scene_air(bed);
+  MovingCloudSettings<2> ms = bed.cloud;
+  ms.cloud.seed = 4;
+  ms.cloud.layer_separation = 0; // the old rule: seed 6 grows
+  ms.check_tries = 3;
+  ms.check_max_growth = 1e-6;
+  const MovingGrainFlow<2> flow(ms, fs, bed.grains);
+  const CloudCheckCounts& c = flow.cloud_checks();
+  ASSERT_EQ(c.last_growths.size(), 3u);
+  std::size_t least = 0;
+  for (std::size_t k = 1; k < c.last_growths.size(); ++k)
+    if (c.last_growths[k] < c.last_growths[least]) least = k;
+  std::printf("every try grows: seeds 4-6 x%.4g, x%.4g, x%.4g; %d checked, %d rejected, %d "
+              "unresolved; seed used %u\n",
+              c.last_growths[0], c.last_growths[1], c.last_growths[2], c.checked, c.rejected,
+              c.unresolved, flow.cloud_seed());
+  EXPECT_EQ(c.checked, 3);
+  EXPECT_EQ(c.rejected, 3);
+  EXPECT_EQ(c.unresolved, 1);
+  EXPECT_GT(c.last_growths[2], 1.0); // seed 6 grows, so the last try is not the least
+  EXPECT_NE(least, 2u);
+  EXPECT_EQ(flow.cloud_seed(), 4u + unsigned(least));
+  EXPECT_EQ(c.largest_accepted_growth, c.last_growths[least]);
+  // the cloud in use is the one of that seed
+  const MovingGrainFlow<2> again(ms, fs, bed.grains, flow.state().cloud_seed);
+  EXPECT_EQ(again.cloud_checks().checked, 0);
+  ASSERT_EQ(again.cloud().size(), flow.cloud().size());
+  for (std::size_t i = 0; i < flow.cloud().size(); ++i)
+    EXPECT_EQ((again.cloud().x[i] - flow.cloud().x[i]).norm(), 0.0);
+}
