@@ -294,3 +294,35 @@ TEST(CrossFlowTransient, PseudoTransientSteadyStateAt20PaDoesNotDependOnThePseud
   // two converged states differs by the residual's effect, well below 1e-6.
   EXPECT_NEAR(force[1] / force[0], 1.0, 1e-6);
 }
+
+// Two steady solvers, one discrete problem: at a load where the continuation (Picard, then
+// Newton) converges, the pseudo-transient solve without SUPG (the Galerkin steady form, which
+// the continuation solves) must reach the same state. 3 beads, no-slip side walls, 0.2 Pa.
+TEST(CrossFlowTransient, PseudoTransientAndContinuationGiveTheSameSteadyFlow) {
+  CrossFlowSettings s = three_bead_channel(2, 0.6);
+  s.slip_side_walls = false;
+  s.inlet_pressure = 0.2;
+  s.time_scheme = CrossFlowTimeScheme::steady;
+  s.picard_tolerance = 1e-10;
+  CrossFlow continuation(s);
+  const CrossFlowResult rc = continuation.solve();
+  ASSERT_TRUE(rc.converged) << rc.message;
+  s.steady_method = CrossFlowSteadyMethod::pseudo_transient;
+  s.supg = false;
+  s.time_step = 1e-4, s.steady_tolerance = 1e-10;
+  CrossFlow pseudo(s);
+  const CrossFlowResult& rp = pseudo.solve();
+  ASSERT_TRUE(rp.converged) << rp.message;
+  double fc = 0, fp = 0;
+  for (std::size_t b = 0; b < rc.bead_force.size(); ++b)
+    fc += rc.bead_force[b].total[1], fp += rp.bead_force[b].total[1];
+  std::printf("continuation: %u Picard/Newton iterations, %u FGMRES iterations, %.1f s; "
+              "pseudo-transient: %u steps, %u FGMRES iterations, %.1f s; bead force %.10e N and "
+              "%.10e N, relative difference %.2e; max |u| %.4f and %.4f m/s\n",
+              rc.picard_iterations, rc.linear_iterations, rc.wall_seconds, rp.pseudo_steps,
+              rp.linear_iterations, rp.wall_seconds, fc, fp, fp / fc - 1, rc.max_velocity,
+              rp.max_velocity);
+  // 1e-7: both stop far below it (a velocity change of 1e-10, a residual of 1e-10 of the first)
+  EXPECT_NEAR(fp / fc, 1.0, 1e-7);
+  EXPECT_NEAR(rp.max_velocity / rc.max_velocity, 1.0, 1e-7);
+}
