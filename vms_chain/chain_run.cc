@@ -355,13 +355,13 @@ int ChainRun::run_chain_study() {
     const int n = p_.dynamics.n_beads;
     // the per-step history of the time-dependent flow (the load as the air builds up; the
     // pseudo steps of a steady solve are not a history in time)
-    for (const CrossFlowSample& h :
-         fr.pseudo_steps > 0 ? std::vector<CrossFlowSample>{} : fr.history) {
-      history_times.push_back(h.time);
-      std::vector<Vec3> f;
-      for (const auto& b : h.bead_force) f.push_back({b[0], b[1], b[2]});
-      history_forces.push_back(std::move(f));
-    }
+    if (fr.pseudo_steps == 0)
+      for (const CrossFlowSample& h : fr.history) {
+        history_times.push_back(h.time);
+        std::vector<Vec3> f;
+        for (const auto& b : h.bead_force) f.push_back({b[0], b[1], b[2]});
+        history_forces.push_back(std::move(f));
+      }
     if (p_.cross_flow_load_in_time) {
       d.air_force_times = history_times;
       d.air_force_history = history_forces;
