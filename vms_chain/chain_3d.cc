@@ -1,8 +1,10 @@
 #include "vms_chain/chain_3d.h"
 #include "vms_chain/elastic_cg.h"
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
@@ -18,6 +20,7 @@
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
@@ -112,6 +115,10 @@ struct ContactPair {
 struct Chain3dModel::Impl {
   Chain3dSettings s;
   Chain3dResult res;
+  // MPI (header): the ranks sharing the linear solves, this one, and the dofs it owns
+  MPI_Comm comm;
+  unsigned n_ranks = 1, rank = 0;
+  IndexSet owned;
   double lambda_lame = 0, mu_lame = 0, a_hertz = 0, h_target = 0, spacing = 0;
   Triangulation<3> tria;
   FESystem<3> fe;
@@ -126,7 +133,11 @@ struct Chain3dModel::Impl {
   bool built = false;
   double rotation = 0; // relative rotation theta_rel of the clamped end hemispheres [rad]
 
-  explicit Impl(const Chain3dSettings& st) : s(st), fe(FE_Q<3>(st.degree), 3), mapping(st.degree) {
+  Impl(const Chain3dSettings& st, MPI_Comm communicator)
+      : s(st), comm(communicator), n_ranks(Utilities::MPI::n_mpi_processes(communicator)),
+        rank(Utilities::MPI::this_mpi_process(communicator)), fe(FE_Q<3>(st.degree), 3),
+        mapping(st.degree) {
+    res.mpi_ranks = n_ranks;
     if (s.n_beads < 2 || s.n_beads > 64)
       throw std::invalid_argument("Chain3dModel: n_beads must be in [2, 64]");
     if (!(s.radius > 0) || !(s.youngs_modulus > 0) || !(s.poisson_ratio > -1) ||
@@ -213,8 +224,15 @@ struct Chain3dModel::Impl {
 
   void build() {
     make_mesh();
+    // MPI (header): the cells in n_ranks parts, the dofs numbered part by part
+    if (n_ranks > 1) GridTools::partition_triangulation_zorder(n_ranks, tria);
     dof.reinit(tria);
     dof.distribute_dofs(fe);
+    if (n_ranks > 1) {
+      DoFRenumbering::subdomain_wise(dof);
+      owned = DoFTools::locally_owned_dofs_per_subdomain(dof).at(rank);
+    } else
+      owned = complete_index_set(dof.n_dofs());
     res.n_dofs = dof.n_dofs();
     res.n_cells = tria.n_active_cells();
     res.contact_cell_size = std::numeric_limits<double>::max();
@@ -355,8 +373,14 @@ struct Chain3dModel::Impl {
   void assemble(const AffineConstraints<double>& c, TrilinosWrappers::SparseMatrix& k,
                 Vector<double>& rhs, bool air_load) const {
     DynamicSparsityPattern dsp(dof.n_dofs());
-    DoFTools::make_sparsity_pattern(dof, dsp, c, false);
-    k.reinit(dsp);
+    if (n_ranks == 1) {
+      DoFTools::make_sparsity_pattern(dof, dsp, c, false);
+      k.reinit(dsp);
+    } else {
+      // this rank's cells; the rows they reach outside its dofs go to their owners
+      DoFTools::make_sparsity_pattern(dof, dsp, c, false, types::subdomain_id(rank));
+      k.reinit(owned, owned, dsp, comm, true);
+    }
     rhs.reinit(dof.n_dofs());
     const QGauss<3> quad(s.degree + 1);
     FEValues<3> fv(mapping, fe, quad, update_gradients | update_JxW_values);
@@ -373,6 +397,7 @@ struct Chain3dModel::Impl {
     std::vector<unsigned> comp(n);
     for (unsigned i = 0; i < n; ++i) comp[i] = fe.system_to_component_index(i).first;
     for (const auto& cell : dof.active_cell_iterators()) {
+      if (n_ranks > 1 && cell->subdomain_id() != rank) continue;
       fv.reinit(cell);
       ke = 0;
       fe_rhs = 0;
@@ -411,11 +436,43 @@ struct Chain3dModel::Impl {
       c.distribute_local_to_global(ke, fe_rhs, idx, k, rhs);
     }
     k.compress(VectorOperation::add);
+    if (n_ranks > 1) sum_over_ranks(rhs);
+  }
+
+  // MPI: this rank's entries of the replicated v, and the replicated vector of the owned parts
+  TrilinosWrappers::MPI::Vector distribute(const Vector<double>& v) const {
+    TrilinosWrappers::MPI::Vector d(owned, comm);
+    for (const auto i : owned) d[i] = v[i];
+    d.compress(VectorOperation::insert);
+    return d;
+  }
+  void gather(const TrilinosWrappers::MPI::Vector& d, Vector<double>& v) const {
+    v.reinit(dof.n_dofs());
+    for (const auto i : owned) v[i] = d[i];
+    sum_over_ranks(v);
+  }
+  void sum_over_ranks(Vector<double>& v) const {
+    const int ierr =
+        MPI_Allreduce(MPI_IN_PLACE, v.begin(), int(v.size()), MPI_DOUBLE, MPI_SUM, comm);
+    AssertThrowMPI(ierr);
   }
 
   unsigned solve_linear(const TrilinosWrappers::SparseMatrix& k, Vector<double>& x,
                         const Vector<double>& b) const {
-    return solve_elastic_cg_amg(k, x, b, dof, s.degree > 1, s.solver_tolerance);
+    if (n_ranks == 1) return solve_elastic_cg_amg(k, x, b, dof, s.degree > 1, s.solver_tolerance);
+    TrilinosWrappers::MPI::Vector xd(owned, comm);
+    const unsigned its = solve_elastic_cg_amg_distributed(k, xd, distribute(b), dof, owned,
+                                                          s.degree > 1, s.solver_tolerance);
+    gather(xd, x);
+    return its;
+  }
+  // y = K x for the replicated x, y (K distributed over the ranks)
+  void multiply(const TrilinosWrappers::SparseMatrix& k, Vector<double>& y,
+                const Vector<double>& x) const {
+    if (n_ranks == 1) return k.vmult(y, x);
+    TrilinosWrappers::MPI::Vector yd(owned, comm);
+    k.vmult(yd, distribute(x));
+    gather(yd, y);
   }
 
   // One load state by the primal-dual active set: normal (Signorini) and, with tangential = true,
@@ -477,7 +534,7 @@ struct Chain3dModel::Impl {
       c.distribute(x);
       solution = x;
       // contact forces on b: f_contact = K u - f_ext on the contact rows
-      k_base.vmult(residual, solution);
+      multiply(k_base, residual, solution);
       residual -= rhs_base;
       bool changed = false;
       double lmax = 0, dl = 0;
@@ -681,7 +738,8 @@ struct Chain3dModel::Impl {
   }
 };
 
-Chain3dModel::Chain3dModel(const Chain3dSettings& s) : impl_(std::make_unique<Impl>(s)) {}
+Chain3dModel::Chain3dModel(const Chain3dSettings& s, MPI_Comm communicator)
+    : impl_(std::make_unique<Impl>(s, communicator)) {}
 Chain3dModel::~Chain3dModel() = default;
 
 const Chain3dResult& Chain3dModel::solve_normal() {

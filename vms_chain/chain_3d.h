@@ -37,10 +37,20 @@
 // solve_shift(s) then applies the shift s and the air load (pressure air_pressure on the lower
 // half y < 0 of every bead surface) from that state in one monotone step (Cattaneo-Mindlin
 // loading: normal first, then tangential at fixed normal approach).
+//
+// MPI (`mpirun -np P airgrain-chain ...`): every rank builds the same mesh and keeps the whole
+// displacement; the cells are split into P parts along a z-order curve
+// (GridTools::partition_triangulation_zorder), the dofs numbered part by part, and each rank
+// assembles its own cells into a row-distributed Trilinos matrix (off-part rows sent to their
+// owners) and the right-hand side (summed over the ranks). CG with ML AMG then runs on the
+// distributed system, and the solution is gathered to every rank, where the contact active set
+// and every evaluation run unchanged. With one rank the serial path is used as before.
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <mpi.h>
 
 namespace airgrain::chain {
 
@@ -94,6 +104,7 @@ struct Chain3dResult {
   unsigned active_set_iterations = 0, cg_iterations = 0;
   bool converged = false;
   double wall_seconds = 0; // of the last solve (the mesh included in the first)
+  unsigned mpi_ranks = 1;  // that shared the linear solves (header, MPI)
 };
 
 // Stress and displacement on a regular grid of the plane z = 0; NaN outside the beads.
@@ -106,7 +117,8 @@ struct PlaneGrid {
 class Chain3dModel {
 public:
   // Throws std::invalid_argument for settings outside the model (see chain_3d.cc).
-  explicit Chain3dModel(const Chain3dSettings& s);
+  // `communicator`: the ranks that share the linear solves (header, MPI); MPI must be initialised
+  explicit Chain3dModel(const Chain3dSettings& s, MPI_Comm communicator = MPI_COMM_WORLD);
   ~Chain3dModel();
   Chain3dModel(const Chain3dModel&) = delete;
   Chain3dModel& operator=(const Chain3dModel&) = delete;

@@ -1,5 +1,6 @@
 #include "vms_chain/chain_run.h"
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <array>
@@ -10,6 +11,8 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "analysis/plot.h"
 #include "core/exit_codes.h"
@@ -592,7 +595,7 @@ int ChainRun::run_chain_3d() {
   if (!cl_.quiet)
     std::cerr << "3d prestress: " << pre.n_dofs << " dofs, " << pre.n_cells << " cells, "
               << pre.active_set_iterations << " active-set iterations, " << pre.wall_seconds
-              << " s\n";
+              << " s on " << pre.mpi_ranks << " MPI rank(s)\n";
   const bool loaded = s.air_pressure > 0;
   if (loaded) {
     auto sc = timers_.scope(t_air);
@@ -642,6 +645,7 @@ int ChainRun::run_chain_3d() {
     slipping += c.n_slip;
   }
   figure("3d_dofs", pre.n_dofs);
+  figure("3d_mpi_ranks", pre.mpi_ranks);
   figure("3d_cells", pre.n_cells);
   figure("3d_contact_cell_size_m", pre.contact_cell_size);
   figure("3d_prestress_wall_seconds", pre.wall_seconds);
@@ -863,9 +867,20 @@ int ChainRun::execute() {
   p_.parse(prm_, cl_.case_file);
   std::string out = cl_.output_dir;
   if (out.empty()) out = "runs/" + std::filesystem::path(cl_.case_file).stem().string();
-  const auto policy = cl_.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh;
+  auto policy = cl_.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh;
   RunDirectory::check_usable(out, policy);
   if (p_.mode != ChainMode::accuracy_study) check_time_step(p_, p_.dynamics);
+  // MPI (vms_chain/chain_3d.h): every rank runs the whole study, sharing only the 3D elasticity
+  // solves; rank 0 writes the results, the others a private scratch directory removed at the end
+  // (after every rank has checked the output directory, before rank 0 creates it)
+  const unsigned rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  MPI_Barrier(MPI_COMM_WORLD);
+  std::filesystem::path scratch;
+  if (rank > 0) {
+    scratch = std::filesystem::temp_directory_path() /
+              ("airgrain-chain-rank" + std::to_string(rank) + "-" + std::to_string(::getpid()));
+    out = scratch.string(), policy = RunDirectory::Policy::overwrite;
+  }
   dir_ = std::make_unique<RunDirectory>(out, policy);
   write_file_atomically(dir_->file("parameters.prm"), parameters_as_prm(prm_));
   int code = exit_done;
@@ -882,6 +897,7 @@ int ChainRun::execute() {
   }
   write_manifest();
   if (!cl_.quiet) std::cerr << timers_.report(wall_.seconds()) << "results in " << out << "\n";
+  if (!scratch.empty()) std::filesystem::remove_all(scratch);
   return code;
 }
 

@@ -219,8 +219,8 @@ struct CrossFlow::Impl {
       laplace.reinit(msp);
       assemble_pressure_laplacian();
     }
-    solution.reinit(partition, MPI_COMM_WORLD);
-    rhs.reinit(partition, MPI_COMM_WORLD);
+    solution.reinit(partition, MPI_COMM_SELF);
+    rhs.reinit(partition, MPI_COMM_SELF);
     result.n_cells = tria.n_active_cells();
     result.n_dofs = dof.n_dofs();
     result.mesh_seconds = mesh.mesh_seconds;
@@ -475,7 +475,7 @@ struct CrossFlow::Impl {
     BlockPreconditioner prec{&matrix.block(0, 1), &amg, &mass_ilu, s.viscosity};
     if (lin.history) prec.lp_inv = &laplace_amg, prec.rho_alpha = s.density * lin.alpha;
 
-    BlockVec x(partition, MPI_COMM_WORLD);
+    BlockVec x(partition, MPI_COMM_SELF);
     if (guess)
       x = *guess;
     else if (w)
@@ -483,7 +483,7 @@ struct CrossFlow::Impl {
     constraints.set_zero(x);
     double r_guess = 0;
     if (residual || lin.residual_reduction > 0) {
-      BlockVec r(partition, MPI_COMM_WORLD);
+      BlockVec r(partition, MPI_COMM_SELF);
       matrix.vmult(r, x);
       r -= rhs;
       constraints.set_zero(r);

@@ -1,6 +1,7 @@
 // airgrain-chain: the fine-scale Galerkin study of a bead chain (DESIGN.md §3.6, paper Fig. 4).
 #include <deal.II/base/mpi.h>
 
+#include <cstdio>
 #include <iostream>
 
 #include "core/command_line.h"
@@ -11,6 +12,11 @@
 int main(int argc, char** argv) {
   using namespace airgrain;
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  // MPI: the ranks above 0 repeat rank 0's work (vms_chain/chain_3d.h) and stay silent
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) > 0) {
+    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr))
+      return exit_failure;
+  }
   try {
     const CommandLine cl = parse_command_line(argc, argv);
     if (cl.help) {
