@@ -7,7 +7,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
 
 packages=(build-essential cmake pkg-config ccache libdeal.ii-dev libeigen3-dev libcgal-dev
-          libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev liggghts)
+          libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev liggghts openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
