@@ -875,7 +875,15 @@ int ChainRun::execute() {
   // (after every rank has checked the output directory, before rank 0 creates it)
   const unsigned rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
   MPI_Barrier(MPI_COMM_WORLD);
-  std::filesystem::path scratch;
+  // removed however the run ends (a later error, exit 3)
+  struct Scratch {
+    std::filesystem::path path;
+    ~Scratch() {
+      std::error_code ec;
+      if (!path.empty()) std::filesystem::remove_all(path, ec);
+    }
+  } scratch_dir;
+  std::filesystem::path& scratch = scratch_dir.path;
   if (rank > 0) {
     scratch = std::filesystem::temp_directory_path() /
               ("airgrain-chain-rank" + std::to_string(rank) + "-" + std::to_string(::getpid()));
@@ -897,7 +905,6 @@ int ChainRun::execute() {
   }
   write_manifest();
   if (!cl_.quiet) std::cerr << timers_.report(wall_.seconds()) << "results in " << out << "\n";
-  if (!scratch.empty()) std::filesystem::remove_all(scratch);
   return code;
 }
 

@@ -26,4 +26,5 @@ if(AIRGRAIN_MPIEXEC)
   set_tests_properties(chain_3d_mpi_test PROPERTIES LABELS validation TIMEOUT 600
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  target_compile_definitions(chain_run_test PRIVATE AIRGRAIN_MPIEXEC="${AIRGRAIN_MPIEXEC}")
 endif()

@@ -68,6 +68,43 @@ TEST(ChainRun, ThreeDimensionalSceneWritesVtuPicturesAndContacts) {
   fs::remove_all(out);
 }
 
+#ifdef AIRGRAIN_MPIEXEC
+// The 3D scene on two MPI ranks (docs/chain.md §8): rank 0 writes the results, run.json records
+// the ranks, the other rank's scratch directory is gone afterwards, and bad input still exits 2.
+TEST(ChainRun, ThreeDimensionalSceneOnTwoMpiRanks) {
+  const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_mpi_test";
+  fs::remove_all(out);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_paper_11_beads.prm";
+  const auto mpi_run = [](const std::string& args) {
+    const std::string cmd =
+        std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
+        AIRGRAIN_MPIEXEC + " --oversubscribe -np 2 " + AIRGRAIN_CHAIN_EXE + " " + args +
+        " --quiet > /dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const auto scratch_dirs = [] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+      if (e.path().filename().string().rfind("airgrain-chain-rank", 0) == 0) ++n;
+    return n;
+  };
+  const int scratch_before = scratch_dirs();
+  ASSERT_EQ(mpi_run(scene + " --output " + out.string() + " --set \"Chain/number of beads=3\""), 0);
+  for (const char* f : {"run.json", "chain_3d.vtu", "contacts_3d.csv", "chain_3d_von_mises.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream j(out / "run.json");
+  std::stringstream text;
+  text << j.rdbuf();
+  EXPECT_NE(text.str().find("\"3d_mpi_ranks\": 2"), std::string::npos);
+  EXPECT_EQ(scratch_dirs(), scratch_before);
+  // the output directory exists now: refused on every rank, exit code 2, nothing overwritten
+  EXPECT_EQ(mpi_run(scene + " --output " + out.string()), 2);
+  EXPECT_TRUE(fs::exists(out / "run.json"));
+  fs::remove_all(out);
+}
+#endif
+
 TEST(ChainRun, AirFlowSceneWritesFlowFieldAndBeadForces) {
   const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_flow_test";
   fs::remove_all(out);
