@@ -315,6 +315,18 @@ struct Chain3dModel::Impl {
       pairs.push_back(cp);
     }
     res.n_pairs = pairs.size();
+    // MPI: the pairs whose constraint b -> a couples the rows of two ranks
+    res.pairs_across_ranks = 0;
+    if (n_ranks > 1) {
+      const std::vector<IndexSet> parts = DoFTools::locally_owned_dofs_per_subdomain(dof);
+      const auto owner = [&](types::global_dof_index d) {
+        for (unsigned r = 0; r < parts.size(); ++r)
+          if (parts[r].is_element(d)) return r;
+        return unsigned(parts.size());
+      };
+      for (const auto& p : pairs)
+        if (owner(p.a.d[0]) != owner(p.b.d[0])) ++res.pairs_across_ranks;
+    }
     // lumped nodal area of the b nodes: int phi_b dA over the surface
     std::map<types::global_dof_index, std::size_t> pair_of_b;
     for (std::size_t i = 0; i < pairs.size(); ++i) pair_of_b[pairs[i].b.d[0]] = i;

@@ -105,6 +105,8 @@ struct Chain3dResult {
   bool converged = false;
   double wall_seconds = 0; // of the last solve (the mesh included in the first)
   unsigned mpi_ranks = 1;  // that shared the linear solves (header, MPI)
+  // MPI: contact node pairs whose two nodes' dofs belong to different ranks (0 on one rank)
+  unsigned pairs_across_ranks = 0;
 };
 
 // Stress and displacement on a regular grid of the plane z = 0; NaN outside the beads.

@@ -868,13 +868,24 @@ int ChainRun::execute() {
   std::string out = cl_.output_dir;
   if (out.empty()) out = "runs/" + std::filesystem::path(cl_.case_file).stem().string();
   auto policy = cl_.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh;
-  RunDirectory::check_usable(out, policy);
-  if (p_.mode != ChainMode::accuracy_study) check_time_step(p_, p_.dynamics);
   // MPI (vms_chain/chain_3d.h): every rank runs the whole study, sharing only the 3D elasticity
-  // solves; rank 0 writes the results, the others a private scratch directory removed at the end
-  // (after every rank has checked the output directory, before rank 0 creates it)
+  // solves; rank 0 writes the results, the others a private scratch directory removed at the end.
+  // Every rank checks the output directory before rank 0 creates it, and all stop (exit 2) if
+  // any check fails, so that no rank waits alone in a collective solve.
   const unsigned rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-  MPI_Barrier(MPI_COMM_WORLD);
+  int failed = 0;
+  try {
+    RunDirectory::check_usable(out, policy);
+    if (p_.mode != ChainMode::accuracy_study) check_time_step(p_, p_.dynamics);
+  } catch (const InputError&) {
+    failed = 1;
+    MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    throw;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (failed)
+    throw InputError("command line", "--output", out,
+                     "a directory every MPI rank can use (another rank refused it)");
   // removed however the run ends (a later error, exit 3)
   struct Scratch {
     std::filesystem::path path;

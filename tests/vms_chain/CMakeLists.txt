@@ -17,14 +17,20 @@ airgrain_add_test(chain_cross_flow_validation_test validation SOURCES cross_flow
 airgrain_add_test(chain_cross_flow_transient_test validation SOURCES cross_flow_transient_test.cc mpi_main.cc LIBS airgrain_chain)
 # The 3D chain on two MPI ranks (mpiexec from the MPI that deal.II is built with); as root,
 # OpenMPI needs its run-as-root switches, and --oversubscribe lets it run on one core too.
-find_program(AIRGRAIN_MPIEXEC NAMES mpiexec mpirun)
+if(DEAL_II_MPIEXEC)
+  set(AIRGRAIN_MPIEXEC ${DEAL_II_MPIEXEC})
+else()
+  find_program(AIRGRAIN_MPIEXEC NAMES mpiexec mpirun)
+endif()
 if(AIRGRAIN_MPIEXEC)
   add_executable(chain_3d_mpi_test chain_3d_mpi_test.cc mpi_main.cc)
   target_link_libraries(chain_3d_mpi_test PRIVATE airgrain_chain GTest::gtest)
   add_test(NAME chain_3d_mpi_test
            COMMAND ${AIRGRAIN_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:chain_3d_mpi_test>)
-  set_tests_properties(chain_3d_mpi_test PROPERTIES LABELS validation TIMEOUT 600
+  set_tests_properties(chain_3d_mpi_test PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   target_compile_definitions(chain_run_test PRIVATE AIRGRAIN_MPIEXEC="${AIRGRAIN_MPIEXEC}")
+else()
+  message(STATUS "airgrain: no mpiexec found, the MPI tests of vms_chain are not built")
 endif()

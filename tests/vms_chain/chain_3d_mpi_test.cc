@@ -18,6 +18,8 @@ using namespace airgrain::chain;
 // active set runs too), on all ranks of MPI_COMM_WORLD and on each rank alone.
 TEST(Chain3dMpi, DistributedSolvesGiveTheSerialContacts) {
   const unsigned ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  // on one rank both models would be serial and the comparison empty
+  ASSERT_GE(ranks, 2u) << "run under mpiexec -np 2 (ctest does)";
   Chain3dSettings s;
   s.n_beads = 3;
   s.overlap = 2e-4 * 2 * s.radius;
@@ -30,6 +32,10 @@ TEST(Chain3dMpi, DistributedSolvesGiveTheSerialContacts) {
   ASSERT_TRUE(pre_p.converged && pre_s.converged && air_p.converged && air_s.converged);
   EXPECT_EQ(pre_p.mpi_ranks, ranks);
   EXPECT_EQ(pre_s.mpi_ranks, 1u);
+  // the partition must cut through a contact, so that its constraints couple two ranks' rows
+  std::printf("contact pairs with their nodes on different ranks: %u of %u\n",
+              pre_p.pairs_across_ranks, pre_p.n_pairs);
+  EXPECT_GT(pre_p.pairs_across_ranks, 0u);
   std::printf("%u ranks: prestress %.2f s (serial %.2f s), air load %.2f s (serial %.2f s), %u "
               "dofs; CG iterations %u (serial %u)\n",
               ranks, pre_p.wall_seconds, pre_s.wall_seconds, air_p.wall_seconds, air_s.wall_seconds,
@@ -59,4 +65,8 @@ TEST(Chain3dMpi, DistributedSolvesGiveTheSerialContacts) {
   airgrain::testing::report_measured("chain 3D: MPI against serial, worst relative difference",
                                      worst, 0, 1e-6, "the same discrete problem (CG tolerance)");
   EXPECT_LT(worst, 1e-6);
+  // the air load makes pairs slip, so the friction path of the active set ran in parallel
+  unsigned slipping = 0;
+  for (const Contact3dResult& c : air_p.contacts) slipping += c.n_slip;
+  EXPECT_GT(slipping, 0u);
 }
