@@ -63,8 +63,10 @@ HEADER
     # ctest -V prefixes every line of test N with "N: "
     match($0, /^[0-9]+: Test command: /) {
       idx = substr($0, 1, index($0, ":") - 1) + 0
-      cmd = substr($0, RSTART + RLENGTH); split(cmd, w, " ")
-      binary[idx] = base(w[1]); if (idx > maxidx) maxidx = idx; next
+      # the binary, or under a launcher (mpiexec -np 2 X_test) the test binary it runs
+      cmd = substr($0, RSTART + RLENGTH); nw = split(cmd, w, " "); b = w[1]
+      for (k = 2; k <= nw; ++k) if (w[k] ~ /_test$/) b = w[k]
+      binary[idx] = base(b); if (idx > maxidx) maxidx = idx; next
     }
     match($0, /^[0-9]+: MEASURED /) {
       idx = substr($0, 1, index($0, ":") - 1) + 0

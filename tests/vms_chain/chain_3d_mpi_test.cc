@@ -62,8 +62,10 @@ TEST(Chain3dMpi, DistributedSolvesGiveTheSerialContacts) {
                         std::abs(a.tangential_force - b.tangential_force) / b.normal_force});
     }
   }
-  airgrain::testing::report_measured("chain 3D: MPI against serial, worst relative difference",
-                                     worst, 0, 1e-6, "the same discrete problem (CG tolerance)");
+  // one line for the validation table (every rank checks)
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    airgrain::testing::report_measured("chain 3D: MPI against serial, worst relative difference",
+                                       worst, 0, 1e-6, "the same discrete problem (CG tolerance)");
   EXPECT_LT(worst, 1e-6);
   // the air load makes pairs slip, so the friction path of the active set ran in parallel
   unsigned slipping = 0;
