@@ -119,6 +119,7 @@ struct Chain3dModel::Impl {
   MPI_Comm comm;
   unsigned n_ranks = 1, rank = 0;
   IndexSet owned;
+  std::vector<IndexSet> owned_per_rank; // n_ranks > 1: the dofs of every rank
   double lambda_lame = 0, mu_lame = 0, a_hertz = 0, h_target = 0, spacing = 0;
   Triangulation<3> tria;
   FESystem<3> fe;
@@ -230,7 +231,8 @@ struct Chain3dModel::Impl {
     dof.distribute_dofs(fe);
     if (n_ranks > 1) {
       DoFRenumbering::subdomain_wise(dof);
-      owned = DoFTools::locally_owned_dofs_per_subdomain(dof).at(rank);
+      owned_per_rank = DoFTools::locally_owned_dofs_per_subdomain(dof);
+      owned = owned_per_rank.at(rank);
     } else
       owned = complete_index_set(dof.n_dofs());
     res.n_dofs = dof.n_dofs();
@@ -318,11 +320,10 @@ struct Chain3dModel::Impl {
     // MPI: the pairs whose constraint b -> a couples the rows of two ranks
     res.pairs_across_ranks = 0;
     if (n_ranks > 1) {
-      const std::vector<IndexSet> parts = DoFTools::locally_owned_dofs_per_subdomain(dof);
       const auto owner = [&](types::global_dof_index d) {
-        for (unsigned r = 0; r < parts.size(); ++r)
-          if (parts[r].is_element(d)) return r;
-        return unsigned(parts.size());
+        for (unsigned r = 0; r < owned_per_rank.size(); ++r)
+          if (owned_per_rank[r].is_element(d)) return r;
+        return unsigned(owned_per_rank.size());
       };
       for (const auto& p : pairs)
         if (owner(p.a.d[0]) != owner(p.b.d[0])) ++res.pairs_across_ranks;
