@@ -4,6 +4,7 @@ add_library(airgrain_meshfree STATIC
   assembly.cc
   assembly_checkpoint.cc
   assembly_bed.cc
+  block_preconditioner.cc
   gmls.cc
   grain_forces.cc
   interpolation.cc

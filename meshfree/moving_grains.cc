@@ -107,7 +107,8 @@ template <int dim> void MovingGrainFlow<dim>::generate(long long forced_seed) {
   };
   const bool check = forced_seed < 0 && settings_.check_tries > 0 &&
                      flow_settings_.model == FlowModel::stokes && flow_settings_.dt > 0 &&
-                     flow_settings_.solver == LinearSolver::direct;
+                     (flow_settings_.solver == LinearSolver::direct ||
+                      flow_settings_.solver == LinearSolver::trilinos_block);
   if (!check) {
     build(forced_seed >= 0 ? unsigned(forced_seed) : settings_.cloud.seed);
   } else {

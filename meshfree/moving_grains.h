@@ -37,7 +37,7 @@ template <int dim> struct MovingCloudSettings {
   double boundary_stencil_factor = 3;  // one-sided stencils: this many x the monomials (>= k)
   double stencil_factor = 1;           // pore-node stencils: this many x stencil_size(dim, m)
   double regeneration_distance = 0.25; // in units of h
-  // Cloud check (unsteady Stokes with the direct solver only; docs/meshfree.md §7b): a cloud
+  // Cloud check (unsteady Stokes, direct or block solver; docs/meshfree.md §7b): a cloud
   // whose step map at the current dt has a growing mode is not used. After each generation a
   // random perturbation of the homogeneous problem is run for check_steps BDF steps
   // (VmsFlow::perturbation_growth); if its |u|_2 grew over the last check_window of them by more

@@ -85,6 +85,10 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "docs/meshfree.md §7b)");
   prm.declare_entry("model", "navier stokes", Selection("navier stokes|stokes"),
                     "flow equations of the air");
+  prm.declare_entry("linear solver", "direct", Selection("direct|trilinos block"),
+                    "UMFPACK LU (cost grows like N^2.2), or FGMRES with the block-triangular "
+                    "preconditioner (ML AMG on the velocity block and on the SIMPLE pressure "
+                    "Schur complement; meshfree/block_preconditioner.h, docs/meshfree.md §5)");
   prm.declare_entry("density", "1.2", Double(1e-3, 1e4), "air density [kg/m^3] (Table II)");
   prm.declare_entry("viscosity", "1.82e-5", Double(1e-7, 10), "air viscosity [Pa s] (Table II)");
   prm.leave_subsection();
@@ -142,6 +146,8 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.cloud.check_tries = int(prm.get_integer("cloud check tries"));
   s.assembly.flow.model =
       prm.get("model") == "stokes" ? FlowModel::stokes : FlowModel::navier_stokes;
+  s.assembly.flow.solver =
+      prm.get("linear solver") == "direct" ? LinearSolver::direct : LinearSolver::trilinos_block;
   s.assembly.flow.wall_pressure_order = int(prm.get_integer("surface pressure order"));
   s.assembly.flow.pressure_level = prm.get("pressure level") == "zero mean"
                                        ? PressureLevel::zero_mean
@@ -172,7 +178,8 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   prm.enter_subsection("Run");
   s.end_time = prm.get_double("end time");
   // no air step (the set-up and the t = 0 analysis only): no cloud to protect, so no cloud check
-  // (it costs 60 air steps per cloud; with it, the 480-grain take of vibrated_bed_test took > 10 min)
+  // (it costs 60 air steps per cloud; with it, the 480-grain take of vibrated_bed_test took > 10
+  // min)
   if (!(s.end_time > 0)) s.assembly.cloud.check_tries = 0;
   s.max_air_steps = prm.get_integer("max air steps");
   s.wall_budget = prm.get_double("wall time budget");

@@ -40,8 +40,11 @@ void declare(dealii::ParameterHandler& prm) {
                     "pressure at surface nodes: GMLS extrapolation from the pore nodes, or the "
                     "normal momentum equation (the first version; does not converge in 3D)");
   prm.declare_entry("linear solver", "direct",
-                    dealii::Patterns::Selection("direct|trilinos ilu|trilinos amg"),
-                    "UMFPACK LU, or Trilinos GMRES with Ifpack ILU(2) or ML AMG");
+                    dealii::Patterns::Selection("direct|trilinos ilu|trilinos amg|trilinos block"),
+                    "UMFPACK LU; Trilinos GMRES with Ifpack ILU(2) or ML AMG on the whole system; "
+                    "or FGMRES with the block-triangular preconditioner (ML AMG on the velocity "
+                    "block and on an approximate pressure Schur complement, "
+                    "meshfree/block_preconditioner.h)");
   prm.declare_entry("reynolds number", "0", Double(0, 10),
                     "0: Stokes only; > 0: also a steady Navier-Stokes run at each spacing and "
                     "order, Re = rho U d / mu about this value (rho from the Stokes U; the "
@@ -81,7 +84,8 @@ int run_study(const CommandLine& cl) {
   const std::string solver = prm.get("linear solver");
   base.solver = solver == "direct"         ? LinearSolver::direct
                 : solver == "trilinos ilu" ? LinearSolver::trilinos_ilu
-                                           : LinearSolver::trilinos_amg;
+                : solver == "trilinos amg" ? LinearSolver::trilinos_amg
+                                           : LinearSolver::trilinos_block;
   const double reynolds = prm.get_double("reynolds number");
   const auto npd = number_list(prm.get("nodes per diameter"));
   const auto orders = number_list(prm.get("stencil orders"));

@@ -16,6 +16,20 @@
 
 namespace airgrain::meshfree {
 
+void copy_to_trilinos(const Eigen::SparseMatrix<double>& a,
+                      dealii::TrilinosWrappers::SparseMatrix& out) {
+  ensure_mpi_started();
+  dealii::DynamicSparsityPattern dsp(static_cast<dealii::types::global_dof_index>(a.rows()),
+                                     static_cast<dealii::types::global_dof_index>(a.cols()));
+  for (int c = 0; c < a.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, c); it; ++it) dsp.add(it.row(), c);
+  out.reinit(dsp);
+  for (int c = 0; c < a.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, c); it; ++it)
+      out.set(it.row(), c, it.value());
+  out.compress(dealii::VectorOperation::insert);
+}
+
 struct TrilinosKrylov::Impl {
   TrilinosPreconditioner kind;
   int fill;
@@ -38,14 +52,7 @@ TrilinosKrylov::~TrilinosKrylov() = default;
 void TrilinosKrylov::compute(const Eigen::SparseMatrix<double>& a) {
   Impl& m = *impl_;
   const auto n = static_cast<dealii::types::global_dof_index>(a.rows());
-  dealii::DynamicSparsityPattern dsp(n, n);
-  for (int c = 0; c < a.outerSize(); ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(a, c); it; ++it) dsp.add(it.row(), c);
-  m.matrix.reinit(dsp);
-  for (int c = 0; c < a.outerSize(); ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(a, c); it; ++it)
-      m.matrix.set(it.row(), c, it.value());
-  m.matrix.compress(dealii::VectorOperation::insert);
+  copy_to_trilinos(a, m.matrix);
   if (m.kind == TrilinosPreconditioner::ilu) {
     dealii::TrilinosWrappers::PreconditionILU::AdditionalData data(m.fill);
     m.ilu.initialize(m.matrix, data);

@@ -6,7 +6,15 @@
 
 #include <Eigen/Sparse>
 
+namespace dealii::TrilinosWrappers {
+class SparseMatrix;
+}
+
 namespace airgrain::meshfree {
+
+// copies an Eigen sparse matrix into a (serial, MPI_COMM_SELF) Trilinos matrix
+void copy_to_trilinos(const Eigen::SparseMatrix<double>& a,
+                      dealii::TrilinosWrappers::SparseMatrix& out);
 
 enum class TrilinosPreconditioner { ilu, amg };
 

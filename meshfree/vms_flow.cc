@@ -12,6 +12,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/UmfPackSupport>
 
+#include "meshfree/block_preconditioner.h"
 #include "meshfree/kd_tree.h"
 #include "meshfree/trilinos_solver.h"
 
@@ -239,25 +240,23 @@ template <int dim> int VmsFlow<dim>::advance() {
   }
   const auto u_n = u;
   const bool linear = s.model == FlowModel::stokes;
-  const bool keep_lu = linear && s.solver == LinearSolver::direct;
+  const bool block_solver = s.solver == LinearSolver::trilinos_block;
+  // Stokes: the slot's matrix and its LU or block preconditioner are kept (prepare_stokes)
+  const bool keep = linear && (s.solver == LinearSolver::direct || block_solver);
   const int slot = beta0 == 1 ? 0 : 1;
-  const bool lu_valid = keep_lu && stokes_lu_[slot] && stokes_lu_dt_[slot] == s.dt;
-  if (keep_lu && !lu_valid) {
-    stokes_lu_[slot] = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
-    stokes_lu_dt_[slot] = s.dt;
-  }
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> local_lu;
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& lu = keep_lu ? *stokes_lu_[slot] : local_lu;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
   Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::IncompleteLUT<double>> krylov;
   std::unique_ptr<TrilinosKrylov> trilinos;
   if (s.solver == LinearSolver::trilinos_ilu || s.solver == LinearSolver::trilinos_amg)
     trilinos = std::make_unique<TrilinosKrylov>(s.solver == LinearSolver::trilinos_ilu
                                                     ? TrilinosPreconditioner::ilu
                                                     : TrilinosPreconditioner::amg);
-  Eigen::SparseMatrix<double> local_matrix;
-  Eigen::SparseMatrix<double>& a_mat = keep_lu ? stokes_matrix_[slot] : local_matrix;
+  std::unique_ptr<BlockSchurKrylov> block;
+  if (block_solver && !keep) block = make_block_solver(beta0);
+  Eigen::SparseMatrix<double> a_mat;
   Eigen::VectorXd b, x = Eigen::VectorXd::Zero(n * nf + (mean_zero_ ? 1 : 0));
   int used = -1;
+  last_krylov_iterations_ = 0;
   for (int it = 0; it < s.max_iterations; ++it) {
     update_fine_scale(history, beta0);
     for (int i = 0; i < n; ++i) {
@@ -268,13 +267,28 @@ template <int dim> int VmsFlow<dim>::advance() {
     const bool newton = !linear && s.newton_after >= 0 && it >= s.newton_after;
     const bool reuse = !newton && !linear && it > 0 && s.solver == LinearSolver::direct &&
                        s.refactorization_interval > 1 && it % s.refactorization_interval != 0;
-    if (reuse) {
+    if (keep) {
+      // tau of a Stokes run does not change: the matrix is factorized once (and kept)
+      prepare_stokes(slot);
+      Eigen::SparseMatrix<double> unused;
+      assemble(history, beta0, unused, b);
+      stokes_solve(slot, b, x);
+    } else if (reuse) {
       Eigen::SparseMatrix<double> current;
       assemble(history, beta0, current, b);
       const Eigen::VectorXd defect = b - current * x;
       x += lu.solve(defect);
-    } else if (!linear || (it == 0 && !lu_valid)) {
-      // tau of a Stokes run does not change: the matrix is factorized once (and kept)
+    } else if (linear && it > 0) {
+      // Stokes with an iterative solver: its preconditioner of the first iteration serves
+      Eigen::SparseMatrix<double> unused;
+      assemble(history, beta0, unused, b);
+      if (trilinos)
+        trilinos->solve(b, x);
+      else if (block)
+        last_krylov_iterations_ += block->solve(b, x);
+      else
+        x = krylov.solveWithGuess(b, x);
+    } else {
       assemble(history, beta0, a_mat, b, newton);
       if (s.solver == LinearSolver::direct) {
         if (it == 0) lu.analyzePattern(a_mat);
@@ -283,24 +297,23 @@ template <int dim> int VmsFlow<dim>::advance() {
           throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
       } else if (trilinos) {
         trilinos->compute(a_mat);
+      } else if (block) {
+        block->compute(a_mat);
       } else {
         krylov.preconditioner().setDroptol(1e-5);
         krylov.preconditioner().setFillfactor(20);
         krylov.setTolerance(1e-11);
         krylov.compute(a_mat);
       }
-    } else {
-      Eigen::SparseMatrix<double> unused;
-      assemble(history, beta0, unused, b);
+      if (s.solver == LinearSolver::direct)
+        x = lu.solve(b);
+      else if (trilinos)
+        trilinos->solve(b, x);
+      else if (block)
+        last_krylov_iterations_ += block->solve(b, x);
+      else
+        x = krylov.solveWithGuess(b, x);
     }
-    if (reuse) {
-      // x already holds the corrected iterate
-    } else if (s.solver == LinearSolver::direct)
-      x = lu.solve(b);
-    else if (trilinos)
-      trilinos->solve(b, x);
-    else
-      x = krylov.solveWithGuess(b, x);
     double change = 0, scale = 1e-300;
     const double w = linear ? 1.0 : s.relaxation;
     for (int i = 0; i < n; ++i) {
@@ -326,8 +339,26 @@ template <int dim> int VmsFlow<dim>::advance() {
   return used;
 }
 
-template <int dim> Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& VmsFlow<dim>::stokes_lu(int k) {
-  if (stokes_lu_[k] && stokes_lu_dt_[k] == settings_.dt) return *stokes_lu_[k];
+template <int dim>
+std::unique_ptr<BlockSchurKrylov> VmsFlow<dim>::make_block_solver(double beta0) const {
+  BlockSolverSettings bs;
+  bs.viscosity = settings_.viscosity;
+  bs.mass = settings_.dt > 0 ? settings_.density * beta0 / settings_.dt : 0.0;
+  // measured (docs/meshfree.md §5): SIMPLE's S~ is right where the mass term dominates A (the
+  // time steps of the moving-grain scene: 12-20 FGMRES iterations) and fails on the steady
+  // problem (the long waves: no convergence on the sphere array at 12 nodes per diameter), where
+  // the viscous correction converges (28-40 iterations at 8, ~140 at 12 per diameter)
+  bs.schur = settings_.dt > 0 ? SchurApproximation::simple : SchurApproximation::viscous;
+  // the zero-mean multiplier: the block preconditioner pins S~ at the first pore node
+  int pin = -1;
+  for (std::size_t i = 0; i < cloud_.size() && pin < 0 && mean_zero_; ++i)
+    if (cloud_.kind[i] == NodeKind::pore) pin = static_cast<int>(i);
+  return std::make_unique<BlockSchurKrylov>(dim, static_cast<int>(cloud_.size()),
+                                            mean_zero_ ? 1 : 0, pin, bs);
+}
+
+template <int dim> void VmsFlow<dim>::prepare_stokes(int k) {
+  if (stokes_slot_valid(k)) return;
   // update_fine_scale sets tau for this beta0 (and u', r_h: put back, the state is not changed)
   const double beta0 = k == 0 ? 1.0 : 1.5;
   const Eigen::VectorXd tau_kept = tau;
@@ -341,19 +372,35 @@ template <int dim> Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& VmsFlow<dim>::
   tau = tau_kept;
   fine_scale = fine_kept;
   residual_ = residual_kept;
-  stokes_lu_[k] = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
-  stokes_lu_[k]->analyzePattern(stokes_matrix_[k]);
-  stokes_lu_[k]->factorize(stokes_matrix_[k]);
-  if (stokes_lu_[k]->info() != Eigen::Success)
-    throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
-  stokes_lu_dt_[k] = settings_.dt;
-  return *stokes_lu_[k];
+  stokes_lu_[k].reset();
+  stokes_block_[k].reset();
+  if (settings_.solver == LinearSolver::trilinos_block) {
+    stokes_block_[k] = make_block_solver(beta0);
+    stokes_block_[k]->compute(stokes_matrix_[k]);
+  } else {
+    stokes_lu_[k] = std::make_unique<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>();
+    stokes_lu_[k]->analyzePattern(stokes_matrix_[k]);
+    stokes_lu_[k]->factorize(stokes_matrix_[k]);
+    if (stokes_lu_[k]->info() != Eigen::Success)
+      throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
+  }
+  stokes_dt_[k] = settings_.dt;
+}
+
+template <int dim>
+void VmsFlow<dim>::stokes_solve(int k, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (stokes_block_[k])
+    last_krylov_iterations_ += stokes_block_[k]->solve(b, x);
+  else
+    x = stokes_lu_[k]->solve(b);
 }
 
 template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int window, unsigned seed) {
   const auto& s = settings_;
-  if (s.model != FlowModel::stokes || !(s.dt > 0) || s.solver != LinearSolver::direct)
-    throw std::logic_error("VmsFlow::perturbation_growth: unsteady Stokes, direct solver only");
+  if (s.model != FlowModel::stokes || !(s.dt > 0) ||
+      (s.solver != LinearSolver::direct && s.solver != LinearSolver::trilinos_block))
+    throw std::logic_error(
+        "VmsFlow::perturbation_growth: unsteady Stokes, direct or block solver only");
   if (!(window > 0 && window < steps))
     throw std::logic_error("VmsFlow::perturbation_growth: need 0 < window < steps");
   const int n = static_cast<int>(cloud_.size()), nf = dim + 1;
@@ -361,8 +408,8 @@ template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int windo
   // factorized into the slots that the next advance() steps use
   std::array<Eigen::VectorXd, dim> zero;
   for (int c = 0; c < dim; ++c) zero[c] = Eigen::VectorXd::Zero(n);
-  const auto& lu1 = stokes_lu(0);
-  const auto& lu2 = stokes_lu(1);
+  prepare_stokes(0);
+  prepare_stokes(1);
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;
   std::array<Eigen::VectorXd, dim> un = zero, uold = zero;
@@ -379,8 +426,8 @@ template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int windo
       if (cloud_.kind[i] == NodeKind::pore)
         for (int c = 0; c < dim; ++c)
           b[i * nf + c] = scale * (k == 0 ? un[c][i] : 2 * un[c][i] - 0.5 * uold[c][i]);
-    const Eigen::VectorXd x =
-        k == 0 ? Eigen::VectorXd(lu1.solve(b)) : Eigen::VectorXd(lu2.solve(b));
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+    stokes_solve(k == 0 ? 0 : 1, b, x);
     uold = un;
     double n2 = 0;
     for (int i = 0; i < n; ++i)

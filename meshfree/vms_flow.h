@@ -26,14 +26,18 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 
+#include "meshfree/block_preconditioner.h"
 #include "meshfree/gmls.h"
 #include "meshfree/node_cloud.h"
 
 namespace airgrain::meshfree {
 
 // direct: UMFPACK LU; bicgstab_ilut: Eigen BiCGSTAB + ILUT; trilinos_ilu / trilinos_amg: GMRES
-// with Ifpack ILU(2) / ML AMG on the monolithic system (meshfree/trilinos_solver.h)
-enum class LinearSolver { direct, bicgstab_ilut, trilinos_ilu, trilinos_amg };
+// with Ifpack ILU(2) / ML AMG on the monolithic system (meshfree/trilinos_solver.h);
+// trilinos_block: FGMRES with the block-triangular preconditioner of
+// meshfree/block_preconditioner.h (ML AMG on the velocity block and on an approximate pressure
+// Schur complement)
+enum class LinearSolver { direct, bicgstab_ilut, trilinos_ilu, trilinos_amg, trilinos_block };
 enum class FlowModel { stokes, navier_stokes };
 // Pressure equation at no-slip nodes (grain surfaces, walls):
 //  normal_momentum: n.(grad p - mu Lap u - f) = 0 with the node's one-sided stencil;
@@ -129,6 +133,9 @@ public:
   Eigen::VectorXd tau;                         // s
   double time = 0;
   int steps = 0;
+  // FGMRES iterations of all linear solves of the last advance() with LinearSolver::trilinos_block
+  // (0 otherwise)
+  int krylov_iterations() const { return last_krylov_iterations_; }
 
   const NodeCloud<dim>& cloud() const { return cloud_; }
   const DifferentialOperators<dim>& operators() const { return ops_; }
@@ -137,6 +144,7 @@ public:
   void set_settings(const FlowSettings& s) {
     settings_ = s;
     for (auto& lu : stokes_lu_) lu.reset();
+    for (auto& block : stokes_block_) block.reset();
   }
   // Growth of a random perturbation of the homogeneous problem (no drive, grains at rest) under
   // this flow's unsteady Stokes step map on this cloud: a random velocity at the pore nodes
@@ -144,8 +152,9 @@ public:
   // regeneration), returns |u|_2 (pore nodes) after the last step over |u|_2 `window` steps
   // earlier. Below 1: every mode the window sees decays; a growing mode of the step map (largest
   // |mu| > 1) makes it exceed 1 once steps - window steps have let the decaying part go.
-  // Costs two LU factorizations and `steps` solves; the flow's state is not changed. Stokes with
-  // the direct solver and dt > 0 only (std::logic_error otherwise). moving_grains.h uses it to
+  // Costs two LU factorizations (or block preconditioners) and `steps` solves; the flow's state is
+  // not changed. Stokes with the direct or the block solver and dt > 0 only (std::logic_error
+  // otherwise). moving_grains.h uses it to
   // check a regenerated cloud (docs/meshfree.md §7b).
   double perturbation_growth(int steps, int window, unsigned seed);
 
@@ -164,6 +173,7 @@ public:
   void set_previous_velocity(const std::array<Eigen::VectorXd, dim>& u_old) { u_old_ = u_old; }
 
 private:
+  int last_krylov_iterations_ = 0;
   Point<dim> boundary_velocity(int node) const;
   void update_fine_scale(const std::array<Eigen::VectorXd, dim>& history, double beta0);
   void assemble(const std::array<Eigen::VectorXd, dim>& history, double beta0,
@@ -177,15 +187,25 @@ private:
   SparseRows div_grad_;                       // sum_c G_c G_c: the wide Laplacian
   int pinned_ = -1;                           // PressureLevel::pinned_node: the node; -1: none
   bool mean_zero_ = false; // PressureLevel::zero_mean with no pressure planes: one multiplier
-  // Stokes with the direct solver: the matrix depends only on dt and beta0 (tau is fixed by them),
-  // so its LU is kept while they stay; UMFPACK's solve reads the matrix again, so it is kept too
-  // (one per BDF order: slot 0 BDF1, beta0 = 1; slot 1 BDF2, beta0 = 3/2; each valid for its dt),
-  // so that perturbation_growth's factorizations serve the steps after it
+  // Stokes with the direct or the block solver: the matrix depends only on dt and beta0 (tau is
+  // fixed by them), so its LU (or block preconditioner) is kept while they stay; UMFPACK's solve
+  // and FGMRES read the matrix again, so it is kept too (one per BDF order: slot 0 BDF1,
+  // beta0 = 1; slot 1 BDF2, beta0 = 3/2; each valid for its dt), so that perturbation_growth's
+  // factorizations serve the steps after it
   std::array<std::unique_ptr<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>>, 2> stokes_lu_;
+  std::array<std::unique_ptr<BlockSchurKrylov>, 2> stokes_block_;
   std::array<Eigen::SparseMatrix<double>, 2> stokes_matrix_;
-  std::array<double, 2> stokes_lu_dt_{0, 0};
-  // slot `k`'s LU for the current dt, assembled and factorized if it is not there (Stokes, direct)
-  Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& stokes_lu(int k);
+  std::array<double, 2> stokes_dt_{0, 0};
+  bool stokes_slot_valid(int k) const {
+    return (stokes_lu_[k] || stokes_block_[k]) && stokes_dt_[k] == settings_.dt;
+  }
+  // slot k's matrix for the current dt with its LU (direct) or block preconditioner
+  // (trilinos_block), assembled and factorized if it is not there (Stokes)
+  void prepare_stokes(int k);
+  // the block solver of this flow's settings (mass: rho beta0 / dt, 0 if steady)
+  std::unique_ptr<BlockSchurKrylov> make_block_solver(double beta0) const;
+  // x = slot k's matrix^-1 b (prepare_stokes(k) first); x holds the guess for the block solver
+  void stokes_solve(int k, const Eigen::VectorXd& b, Eigen::VectorXd& x);
   // extrapolation rows of the wall pressure: pore neighbours and their weights
   std::vector<std::vector<std::pair<int, double>>> wall_extrapolation_;
 };

@@ -1,0 +1,130 @@
+// The block-preconditioned FGMRES solver of the mesh-free air (meshfree/block_preconditioner.h,
+// issue #7 item 2: sparse solves through Trilinos, AMG-preconditioned Krylov) against the direct
+// UMFPACK solve of the same systems: the steady sphere array (Stokes and Newton at Re 5), the
+// unsteady dense bed of the chain scene with the zero-mean pressure and its cloud check.
+// docs/meshfree.md §5 gives the iteration counts and the cost against the direct solve.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "meshfree/moving_grains.h"
+#include "meshfree/periodic_array.h"
+#include "tests/measured.h"
+#include "tests/meshfree/dense_bed.h"
+
+using namespace airgrain;
+using namespace airgrain::meshfree;
+
+namespace {
+
+// FGMRES stops at a relative residual of 1e-10 (BlockSolverSettings::tolerance); the solution
+// differs from the LU's by at most that times the system's condition number on the modes that
+// carry it. 1e-7 relative on K (a weighted mean of the traction) leaves room for a condition of
+// 1e3 on those modes; measured: the same K to 7 digits.
+constexpr double same_solution = 1e-7;
+
+PeriodicArrayCase dense_array() {
+  PeriodicArrayCase c;
+  c.solid_fraction = 0.343; // Zick & Homsy's densest tabulated simple cubic array but one
+  c.nodes_per_diameter = 8;
+  return c;
+}
+
+double max_abs(const Eigen::VectorXd& v) {
+  return v.cwiseAbs().maxCoeff();
+}
+
+} // namespace
+
+TEST(BlockSolver, SteadyStokesOnTheSphereArrayGivesTheDirectSolution) {
+  PeriodicArrayCase c = dense_array();
+  const PeriodicArrayResult direct = periodic_array_drag(c);
+  c.solver = LinearSolver::trilinos_block;
+  const PeriodicArrayResult block = periodic_array_drag(c);
+  EXPECT_NEAR(block.drag_factor / direct.drag_factor, 1.0, same_solution);
+  EXPECT_NEAR(block.force_balance_error, direct.force_balance_error, same_solution);
+  airgrain::testing::report_measured("meshfree block solver: Stokes K / direct K (c 0.343, 8/d)",
+                                     block.drag_factor / direct.drag_factor, 1.0, same_solution,
+                                     "UMFPACK on the same system");
+}
+
+TEST(BlockSolver, NewtonAtReynoldsFiveOnTheSphereArrayGivesTheDirectSolution) {
+  // the Oseen/Newton matrices are non-symmetric with the advection's cross-component terms
+  PeriodicArrayCase c = dense_array();
+  c.reynolds = 5;
+  c.density_updates = 0;
+  c.relaxation = 1;
+  c.newton_after = 0;
+  const PeriodicArrayResult direct = periodic_array_drag(c);
+  c.solver = LinearSolver::trilinos_block;
+  const PeriodicArrayResult block = periodic_array_drag(c);
+  // the Newton iteration stops at a relative change of 1e-9 (FlowSettings::tolerance) either
+  // way; the linear solves agree to 1e-10, so the iterates agree and their count may differ by
+  // the one at the threshold (measured: 5 against 6)
+  EXPECT_LE(std::abs(block.picard_iterations - direct.picard_iterations), 1);
+  EXPECT_NEAR(block.reynolds / direct.reynolds, 1.0, same_solution);
+  EXPECT_NEAR(block.drag_factor / direct.drag_factor, 1.0, same_solution);
+}
+
+TEST(BlockSolver, UnsteadyDenseBedWithZeroMeanPressureGivesTheDirectSolution) {
+  // the chain scene's air: 60 settled grains, BDF1 then BDF2 steps of 4.5e-6 s, Stokes, linear
+  // surface pressure, one zero-mean multiplier, driven by the scene's 65 Pa over the box height
+  const test_beds::Bed bed = test_beds::settled_bed();
+  FlowSettings fs;
+  fs.model = FlowModel::stokes;
+  fs.wall_pressure_order = 1;
+  fs.pressure_level = PressureLevel::zero_mean;
+  fs.dt = 4 * bed.dem_dt;
+  fs.tau_dt_floor = 0.0375 * std::pow(bed.cloud.cloud.spacing, 2) * fs.density / fs.viscosity;
+  fs.body_force[1] = 65 / bed.height;
+  MovingGrainFlow<2> direct(bed.cloud, fs, bed.grains);
+  fs.solver = LinearSolver::trilinos_block;
+  MovingGrainFlow<2> block(bed.cloud, fs, bed.grains);
+  int most_iterations = 0;
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_GT(direct.advance(), 0);
+    ASSERT_GT(block.advance(), 0);
+    most_iterations = std::max(most_iterations, block.flow().krylov_iterations());
+  }
+  const double u_scale = std::max(max_abs(direct.flow().u[0]), max_abs(direct.flow().u[1]));
+  double du = 0;
+  for (int c = 0; c < 2; ++c) du = std::max(du, max_abs(block.flow().u[c] - direct.flow().u[c]));
+  const double dp = max_abs(block.flow().p - direct.flow().p);
+  EXPECT_LT(du / u_scale, same_solution);
+  // the residual norm that FGMRES drives to 1e-10 is dominated by the momentum rows (entries
+  // ~ mu / h^2 against ~ 1 / h in the continuity rows), so p is held less tightly than u:
+  // measured 3.5e-7 of max |p|
+  EXPECT_LT(dp / max_abs(direct.flow().p), 10 * same_solution);
+  // the SIMPLE Schur complement is close to the exact one when the mass term dominates: a few
+  // dozen FGMRES iterations (measured 12-20 in the scene); hundreds would mean it has degraded
+  EXPECT_LT(most_iterations, 100);
+  std::printf("dense bed: %zu nodes, largest FGMRES iterations per step %d, |du|/|u| %.2e, "
+              "|dp|/|p| %.2e\n",
+              block.cloud().size(), most_iterations, du / u_scale, dp / max_abs(direct.flow().p));
+}
+
+TEST(BlockSolver, CloudCheckOfTheDenseBedFindsTheDirectGrowths) {
+  // the cloud check (MovingCloudSettings::check_tries) runs the step map of a random perturbation
+  // with whichever solver the flow uses: with the block solver it must see the same growths
+  test_beds::Bed bed = test_beds::settled_bed();
+  bed.cloud.check_tries = 2;
+  bed.cloud.check_max_growth = 0.0; // every cloud fails: both tries are run and recorded
+  bed.cloud.check_steps = 30; // half the scene's 60 and 20: the same comparison, half the time
+  bed.cloud.check_window = 10;
+  FlowSettings fs;
+  fs.model = FlowModel::stokes;
+  fs.wall_pressure_order = 1;
+  fs.pressure_level = PressureLevel::zero_mean;
+  fs.dt = 4 * bed.dem_dt;
+  fs.tau_dt_floor = 0.0375 * std::pow(bed.cloud.cloud.spacing, 2) * fs.density / fs.viscosity;
+  const MovingGrainFlow<2> direct(bed.cloud, fs, bed.grains);
+  fs.solver = LinearSolver::trilinos_block;
+  const MovingGrainFlow<2> block(bed.cloud, fs, bed.grains);
+  const auto& gd = direct.cloud_checks().last_growths;
+  const auto& gb = block.cloud_checks().last_growths;
+  ASSERT_EQ(gd.size(), 2u);
+  ASSERT_EQ(gb.size(), gd.size());
+  // a ratio of two norms of the perturbation 20 steps apart, each solve to 1e-10 relative
+  for (std::size_t k = 0; k < gd.size(); ++k) EXPECT_NEAR(gb[k] / gd[k], 1.0, 1e-6);
+}
