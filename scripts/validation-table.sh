@@ -64,7 +64,8 @@ HEADER
     match($0, /^[0-9]+: Test command: /) {
       idx = substr($0, 1, index($0, ":") - 1) + 0
       # the binary, or under a launcher (mpiexec -np 2 X_test) the test binary it runs
-      cmd = substr($0, RSTART + RLENGTH); nw = split(cmd, w, " "); b = w[1]
+      # (ctest -V prints the arguments after the command in double quotes)
+      cmd = substr($0, RSTART + RLENGTH); gsub(/"/, "", cmd); nw = split(cmd, w, " "); b = w[1]
       for (k = 2; k <= nw; ++k) if (w[k] ~ /_test$/) b = w[k]
       binary[idx] = base(b); if (idx > maxidx) maxidx = idx; next
     }
