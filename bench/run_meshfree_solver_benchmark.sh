@@ -2,10 +2,12 @@
 # The mesh-free air's linear solvers against each other (docs/meshfree.md §5): the moving-grain
 # chain scene (cases/meshfree_chain_scene_small.prm, 5 rows of grains, quasi-2D, 6 nodes per
 # diameter, unsteady Stokes) made wider row by row, a few air steps each with UMFPACK ("direct")
-# and with FGMRES + the block preconditioner ("trilinos block"), the cloud check off so that only
-# the air steps are timed. Prints one CSV row per run: grains, air nodes, solver, air steps, wall
-# seconds of the air (set-up of the LU / AMG hierarchies of BDF1 and BDF2 included) and per air
-# step, nodes x air steps per second. Repeat with AIRGRAIN_BENCH_REPS (median of them in the
+# and with FGMRES + the block preconditioner ("trilinos block"). The cloud check stays on (without
+# it the first cloud of the 960-grain bed has a growing mode: Courant 11 after 4 air steps); its
+# time is reported apart (node generation, with the check's two factorizations or AMG set-ups and
+# 60 solves). Prints one CSV row per run: grains, air nodes, solver, air steps, wall seconds of
+# the air steps (set-up of the LU / AMG hierarchies included where a step needs them) and per air
+# step, nodes x air steps per second, seconds of node generation and cloud check. Repeat with AIRGRAIN_BENCH_REPS (median of them in the
 # table of docs/meshfree.md); AIRGRAIN_BENCH_ROWS sets the grains per row (space-separated) and
 # AIRGRAIN_BENCH_DIRECT_MAX the widest row still run with the direct solver.
 #   bench/run_meshfree_solver_benchmark.sh [build-dir]
@@ -22,7 +24,7 @@ rows="${AIRGRAIN_BENCH_ROWS:-12 48 192}"
 direct_max="${AIRGRAIN_BENCH_DIRECT_MAX:-48}"
 echo "# commit: $(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)," \
      "$(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"
-echo "grains,air_nodes,solver,air_steps,air_seconds,seconds_per_air_step,node_steps_per_second"
+echo "grains,air_nodes,solver,air_steps,air_seconds,seconds_per_air_step,node_steps_per_second,check_seconds"
 for per_row in $rows; do
   for solver in direct "trilinos block"; do
     if [ "$solver" = direct ] && [ "$per_row" -gt "$direct_max" ]; then continue; fi
@@ -31,13 +33,14 @@ for per_row in $rows; do
       rm -rf "$out"
       log=$("$work/airgrain-meshfree" "$root/cases/meshfree_chain_scene_small.prm" --output "$out" \
         --set "Assembly/grains=$((5 * per_row))" --set "Assembly/grains per row=$per_row" \
-        --set "Air/cloud check tries=0" --set "Air/linear solver=$solver" \
+        --set "Air/linear solver=$solver" \
         --set "Run/end time=2.5e-5" 2>&1)
       nodes=$(sed -n 's/.* \([0-9]*\) air nodes.*/\1/p' <<<"$log" | head -1)
       steps=$(sed -n 's/.*end time reached after \([0-9]*\) air steps.*/\1/p' <<<"$log")
       air=$(sed -n 's/^ *air (mesh-free VMS) *\([0-9.]*\) s.*/\1/p' <<<"$log")
-      awk -v g=$((5 * per_row)) -v n="$nodes" -v s="$solver" -v k="$steps" -v a="$air" \
-        'BEGIN { printf "%d,%d,%s,%d,%.3f,%.4f,%.0f\n", g, n, s, k, a, a / k, n * k / a }'
+      gen=$(sed -n 's/^ *node generation *\([0-9.]*\) s.*/\1/p' <<<"$log")
+      awk -v g=$((5 * per_row)) -v n="$nodes" -v s="$solver" -v k="$steps" -v a="$air" -v c="$gen" \
+        'BEGIN { printf "%d,%d,%s,%d,%.3f,%.4f,%.0f,%.2f\n", g, n, s, k, a, a / k, n * k / a, c }'
     done
   done
 done

@@ -35,6 +35,18 @@ double max_abs(const Eigen::VectorXd& v) {
   return v.cwiseAbs().maxCoeff();
 }
 
+// the chain scene's air on its dense bed (scene_parameters.cc): unsteady Stokes at 4 DEM steps,
+// linear surface pressure, zero-mean pressure, tau's time-step floor 0.0375 h^2 / nu
+FlowSettings scene_air(const test_beds::Bed& bed) {
+  FlowSettings fs;
+  fs.model = FlowModel::stokes;
+  fs.wall_pressure_order = 1;
+  fs.pressure_level = PressureLevel::zero_mean;
+  fs.dt = 4 * bed.dem_dt;
+  fs.tau_dt_floor = 0.0375 * std::pow(bed.cloud.cloud.spacing, 2) * fs.density / fs.viscosity;
+  return fs;
+}
+
 } // namespace
 
 TEST(BlockSolver, SteadyStokesOnTheSphereArrayGivesTheDirectSolution) {
@@ -71,12 +83,7 @@ TEST(BlockSolver, UnsteadyDenseBedWithZeroMeanPressureGivesTheDirectSolution) {
   // the chain scene's air: 60 settled grains, BDF1 then BDF2 steps of 4.5e-6 s, Stokes, linear
   // surface pressure, one zero-mean multiplier, driven by the scene's 65 Pa over the box height
   const test_beds::Bed bed = test_beds::settled_bed();
-  FlowSettings fs;
-  fs.model = FlowModel::stokes;
-  fs.wall_pressure_order = 1;
-  fs.pressure_level = PressureLevel::zero_mean;
-  fs.dt = 4 * bed.dem_dt;
-  fs.tau_dt_floor = 0.0375 * std::pow(bed.cloud.cloud.spacing, 2) * fs.density / fs.viscosity;
+  FlowSettings fs = scene_air(bed);
   fs.body_force[1] = 65 / bed.height;
   MovingGrainFlow<2> direct(bed.cloud, fs, bed.grains);
   fs.solver = LinearSolver::trilinos_block;
@@ -112,12 +119,7 @@ TEST(BlockSolver, CloudCheckOfTheDenseBedFindsTheDirectGrowths) {
   bed.cloud.check_max_growth = 0.0; // every cloud fails: both tries are run and recorded
   bed.cloud.check_steps = 30; // half the scene's 60 and 20: the same comparison, half the time
   bed.cloud.check_window = 10;
-  FlowSettings fs;
-  fs.model = FlowModel::stokes;
-  fs.wall_pressure_order = 1;
-  fs.pressure_level = PressureLevel::zero_mean;
-  fs.dt = 4 * bed.dem_dt;
-  fs.tau_dt_floor = 0.0375 * std::pow(bed.cloud.cloud.spacing, 2) * fs.density / fs.viscosity;
+  FlowSettings fs = scene_air(bed);
   const MovingGrainFlow<2> direct(bed.cloud, fs, bed.grains);
   fs.solver = LinearSolver::trilinos_block;
   const MovingGrainFlow<2> block(bed.cloud, fs, bed.grains);
