@@ -31,10 +31,15 @@ for per_row in $rows; do
     for rep in $(seq "$reps"); do
       out="$work/run_${per_row}_${rep}"
       rm -rf "$out"
+      rc=0
       log=$("$work/airgrain-meshfree" "$root/cases/meshfree_chain_scene_small.prm" --output "$out" \
         --set "Assembly/grains=$((5 * per_row))" --set "Assembly/grains per row=$per_row" \
         --set "Air/linear solver=$solver" \
-        --set "Run/end time=2.5e-5" 2>&1)
+        --set "Run/end time=2.5e-5" 2>&1) || rc=$?
+      if [ "$rc" -ne 0 ]; then # a failed run: its row says so, the others still run
+        echo "$((5 * per_row)),,$solver,failed (exit $rc): $(grep -m1 -i 'error\|instabil' <<<"$log")"
+        continue
+      fi
       nodes=$(sed -n 's/.* \([0-9]*\) air nodes.*/\1/p' <<<"$log" | head -1)
       steps=$(sed -n 's/.*end time reached after \([0-9]*\) air steps.*/\1/p' <<<"$log")
       air=$(sed -n 's/^ *air (mesh-free VMS) *\([0-9.]*\) s.*/\1/p' <<<"$log")
