@@ -9,6 +9,7 @@
 #include "core/mpi_session.h"
 #include "meshfree/trilinos_solver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
