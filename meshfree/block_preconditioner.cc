@@ -10,7 +10,6 @@
 #include "meshfree/trilinos_solver.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,14 +19,9 @@ namespace airgrain::meshfree {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using Map = Eigen::Map<Eigen::VectorXd>;
 using ConstMap = Eigen::Map<const Eigen::VectorXd>;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // the whole system as a deal.II matrix: y = a x through Eigen
 struct SystemOperator {
@@ -46,7 +40,6 @@ struct BlockSchurKrylov::Impl {
   SparseMatrix b1; // velocity rows, pressure columns
   dealii::TrilinosWrappers::SparseMatrix velocity, schur;
   dealii::TrilinosWrappers::PreconditionAMG velocity_amg, schur_amg;
-  double setup_s = 0, solve_s = 0;
   // work vectors of the preconditioner
   mutable dealii::Vector<double> ru, yu, rp, yp;
 
@@ -91,7 +84,6 @@ BlockSchurKrylov::BlockSchurKrylov(int dim, int n_nodes, int extra, int pin,
 BlockSchurKrylov::~BlockSchurKrylov() = default;
 
 void BlockSchurKrylov::compute(const Eigen::SparseMatrix<double>& a) {
-  const auto t0 = Clock::now();
   Impl& m = *impl_;
   const int dim = m.dim, n = m.n, nf = dim + 1;
   if (a.rows() != n * nf + m.extra || a.cols() != a.rows())
@@ -175,11 +167,9 @@ void BlockSchurKrylov::compute(const Eigen::SparseMatrix<double>& a) {
   m.yu.reinit(n * dim);
   m.rp.reinit(n);
   m.yp.reinit(n);
-  m.setup_s = seconds_since(t0);
 }
 
 int BlockSchurKrylov::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  const auto t0 = Clock::now();
   Impl& m = *impl_;
   const auto size = static_cast<unsigned int>(b.size());
   dealii::Vector<double> db(size), dx(size);
@@ -197,15 +187,7 @@ int BlockSchurKrylov::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
                              std::to_string(e.last_residual) + ")");
   }
   x = ConstMap(dx.data(), size);
-  m.solve_s = seconds_since(t0);
   return static_cast<int>(control.last_step());
-}
-
-double BlockSchurKrylov::setup_seconds() const {
-  return impl_->setup_s;
-}
-double BlockSchurKrylov::solve_seconds() const {
-  return impl_->solve_s;
 }
 
 } // namespace airgrain::meshfree

@@ -52,9 +52,6 @@ public:
   void compute(const Eigen::SparseMatrix<double>& a);
   // solves a x = b from the guess in x; returns the FGMRES iterations (throws if not converged)
   int solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  // seconds of the last compute() (split and AMG set-up) and of the last solve()
-  double setup_seconds() const;
-  double solve_seconds() const;
 
 private:
   struct Impl;
