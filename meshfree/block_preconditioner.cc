@@ -169,13 +169,14 @@ void BlockSchurKrylov::compute(const Eigen::SparseMatrix<double>& a) {
   m.yp.reinit(n);
 }
 
-int BlockSchurKrylov::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+int BlockSchurKrylov::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance) {
   Impl& m = *impl_;
   const auto size = static_cast<unsigned int>(b.size());
   dealii::Vector<double> db(size), dx(size);
   Map(db.data(), size) = b;
   Map(dx.data(), size) = x;
-  dealii::SolverControl control(m.settings.max_iterations, m.settings.tolerance * db.l2_norm(),
+  const double relative = tolerance > 0 ? tolerance : m.settings.tolerance;
+  dealii::SolverControl control(m.settings.max_iterations, relative * db.l2_norm(),
                                 false, false);
   dealii::SolverFGMRES<dealii::Vector<double>> fgmres(
       control, dealii::SolverFGMRES<dealii::Vector<double>>::AdditionalData(m.settings.restart));

@@ -50,8 +50,9 @@ public:
   ~BlockSchurKrylov();
   // splits the matrix into its blocks and builds both AMG hierarchies
   void compute(const Eigen::SparseMatrix<double>& a);
-  // solves a x = b from the guess in x; returns the FGMRES iterations (throws if not converged)
-  int solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  // solves a x = b from the guess in x to the relative residual `tolerance` (0: the settings');
+  // returns the FGMRES iterations (throws if not converged)
+  int solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance = 0);
 
 private:
   struct Impl;

@@ -128,6 +128,30 @@ void VmsFlow<dim>::update_fine_scale(const std::array<Eigen::VectorXd, dim>& his
 }
 
 template <int dim>
+void VmsFlow<dim>::right_hand_side(const std::array<Eigen::VectorXd, dim>& history,
+                                   Eigen::VectorXd& b) const {
+  const auto& s = settings_;
+  const double rho = s.density, inv_dt = s.dt > 0 ? 1.0 / s.dt : 0.0;
+  const int n = static_cast<int>(cloud_.size()), nf = dim + 1;
+  b = Eigen::VectorXd::Zero(n * nf + (mean_zero_ ? 1 : 0));
+  for (int i = 0; i < n; ++i) {
+    const NodeKind kind = cloud_.kind[i];
+    if (kind == NodeKind::pore) {
+      // momentum: rho (beta0 u - history) / dt + ... = f
+      for (int c = 0; c < dim; ++c)
+        b[i * nf + c] = s.body_force[c] + rho * inv_dt * history[c][i];
+    } else if (kind == NodeKind::grain_surface || kind == NodeKind::wall) {
+      const Point<dim> ub = boundary_velocity(i); // no-slip with the rigid motion
+      for (int c = 0; c < dim; ++c) b[i * nf + c] = ub[c];
+      if (s.wall_pressure == WallPressure::normal_momentum) // n.(grad p - mu Lap u - f) = 0
+        for (int c = 0; c < dim; ++c) b[i * nf + dim] += cloud_.normal[i][c] * s.body_force[c];
+    } else { // pressure planes
+      b[i * nf + dim] = kind == NodeKind::pressure_inlet ? s.p_inlet : s.p_outlet;
+    }
+  }
+}
+
+template <int dim>
 void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, double beta0,
                             Eigen::SparseMatrix<double>& a_mat, Eigen::VectorXd& b,
                             bool newton) const {
@@ -141,7 +165,7 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
   t.reserve(static_cast<std::size_t>(n) * nf * (dim + 2) * cloud_.neighbours[0].size());
   // zero_mean: the multiplier m is the last unknown, its row sum_pore p = 0
   const int size = n * nf + (mean_zero_ ? 1 : 0);
-  b = Eigen::VectorXd::Zero(size);
+  right_hand_side(history, b);
   using It = SparseRows::InnerIterator;
   for (int i = 0; i < n; ++i) {
     const NodeKind kind = cloud_.kind[i];
@@ -160,7 +184,6 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
           t.emplace_back(row, var(it.col(), c), -mu * it.value());
         for (It it(ops_.gradient[c], i); it; ++it)
           t.emplace_back(row, var(it.col(), dim), it.value());
-        b[row] = s.body_force[c] + rho * inv_dt * history[c][i];
         if (convect && newton) {
           // N(u) = rho (a.grad) u, a = u + u' (u' frozen), linearized at u_k:
           // N(u) ~ rho (a_k.grad) u + rho (u.grad) u_k - rho (u_k.grad) u_k
@@ -189,12 +212,8 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
       for (It it(div_grad_, i); it; ++it)
         t.emplace_back(prow, var(it.col(), dim), tau[i] / rho * it.value());
     } else if (kind == NodeKind::grain_surface || kind == NodeKind::wall) {
-      const Point<dim> ub = boundary_velocity(i);
       const Point<dim>& nrm = cloud_.normal[i];
-      for (int c = 0; c < dim; ++c) {
-        t.emplace_back(var(i, c), var(i, c), 1.0);
-        b[var(i, c)] = ub[c];
-      }
+      for (int c = 0; c < dim; ++c) t.emplace_back(var(i, c), var(i, c), 1.0);
       if (s.wall_pressure == WallPressure::extrapolation) {
         t.emplace_back(prow, prow, 1.0);
         for (const auto& [j, w] : wall_extrapolation_[i]) t.emplace_back(prow, var(j, dim), -w);
@@ -206,7 +225,6 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
           t.emplace_back(prow, var(it.col(), dim), nrm[c] * it.value());
         for (It it(ops_.laplacian, i); it; ++it)
           t.emplace_back(prow, var(it.col(), c), -mu * nrm[c] * it.value());
-        b[prow] += nrm[c] * s.body_force[c];
       }
     } else { // pressure inlet / outlet: p given, du/dn = 0
       const Point<dim>& nrm = cloud_.normal[i];
@@ -215,7 +233,6 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
           for (It it(ops_.gradient[d], i); it; ++it)
             t.emplace_back(var(i, c), var(it.col(), c), nrm[d] * it.value());
       t.emplace_back(prow, prow, 1.0);
-      b[prow] = kind == NodeKind::pressure_inlet ? s.p_inlet : s.p_outlet;
     }
   }
   a_mat.resize(size, size);
@@ -258,7 +275,8 @@ template <int dim> int VmsFlow<dim>::advance() {
   int used = -1;
   last_krylov_iterations_ = 0;
   for (int it = 0; it < s.max_iterations; ++it) {
-    update_fine_scale(history, beta0);
+    // (a kept Stokes matrix needs neither tau nor u' of the iterate: its b is the BDF history)
+    if (!keep) update_fine_scale(history, beta0);
     for (int i = 0; i < n; ++i) {
       for (int c = 0; c < dim; ++c) x[i * nf + c] = u[c][i];
       x[i * nf + dim] = p[i];
@@ -268,10 +286,10 @@ template <int dim> int VmsFlow<dim>::advance() {
     const bool reuse = !newton && !linear && it > 0 && s.solver == LinearSolver::direct &&
                        s.refactorization_interval > 1 && it % s.refactorization_interval != 0;
     if (keep) {
-      // tau of a Stokes run does not change: the matrix is factorized once (and kept)
+      // tau of a Stokes run does not change: the matrix is factorized once (and kept), a step
+      // needs only its right-hand side
       prepare_stokes(slot);
-      Eigen::SparseMatrix<double> unused;
-      assemble(history, beta0, unused, b);
+      right_hand_side(history, b);
       stokes_solve(slot, b, x);
     } else if (reuse) {
       Eigen::SparseMatrix<double> current;
@@ -325,7 +343,9 @@ template <int dim> int VmsFlow<dim>::advance() {
       p[i] += w * (x[i * nf + dim] - p[i]);
     }
     if (!x.allFinite()) throw std::runtime_error("VMS flow: non-finite solution");
-    if (change <= s.tolerance * scale) {
+    // a kept Stokes matrix: the step's one linear system is solved (to the LU's rounding, or to
+    // the block solver's 1e-10 residual, from which a second solve would take no iteration)
+    if (change <= s.tolerance * scale || keep) {
       used = it + 1;
       break;
     }
@@ -388,14 +408,17 @@ template <int dim> void VmsFlow<dim>::prepare_stokes(int k) {
 }
 
 template <int dim>
-void VmsFlow<dim>::stokes_solve(int k, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+void VmsFlow<dim>::stokes_solve(int k, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                                double tolerance) {
   if (stokes_block_[k])
-    last_krylov_iterations_ += stokes_block_[k]->solve(b, x);
+    last_krylov_iterations_ += stokes_block_[k]->solve(b, x, tolerance);
   else
     x = stokes_lu_[k]->solve(b);
 }
 
-template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int window, unsigned seed) {
+template <int dim>
+double VmsFlow<dim>::perturbation_growth(int steps, int window, unsigned seed,
+                                         Eigen::VectorXd* mode) {
   const auto& s = settings_;
   if (s.model != FlowModel::stokes || !(s.dt > 0) ||
       (s.solver != LinearSolver::direct && s.solver != LinearSolver::trilinos_block))
@@ -418,6 +441,15 @@ template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int windo
       if (cloud_.kind[i] == NodeKind::pore) un[c][i] = normal(rng);
   std::vector<double> norms;
   const double scale = s.density / s.dt;
+  // The block solver stops at 1e-6 of the right-hand side instead of 1e-10 (and starts from the
+  // step before): measured on the 240-grain settled bed, 529 FGMRES iterations for the 60 steps
+  // instead of 917 (1e-8: 712; the warm start alone saves 2 %), and the growth over the window
+  // as with the direct solver to 7e-6 on a decaying cloud and 2.6e-3 on a growing one (x17.6;
+  // meshfree_block_solver_test), far inside the gap that the check decides on (stable clouds
+  // x0.80-0.88, growing ones above x1.8 over the window, docs/meshfree.md §7b)
+  constexpr double check_tolerance = 1e-6;
+  last_krylov_iterations_ = 0;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(stokes_matrix_[0].rows());
   for (int k = 0; k < steps; ++k) {
     // homogeneous right-hand side: rho/dt times the BDF history at the pore momentum rows, zero
     // boundary velocities, pressures and body force
@@ -426,8 +458,7 @@ template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int windo
       if (cloud_.kind[i] == NodeKind::pore)
         for (int c = 0; c < dim; ++c)
           b[i * nf + c] = scale * (k == 0 ? un[c][i] : 2 * un[c][i] - 0.5 * uold[c][i]);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
-    stokes_solve(k == 0 ? 0 : 1, b, x);
+    stokes_solve(k == 0 ? 0 : 1, b, x, check_tolerance);
     uold = un;
     double n2 = 0;
     for (int i = 0; i < n; ++i)
@@ -436,6 +467,12 @@ template <int dim> double VmsFlow<dim>::perturbation_growth(int steps, int windo
         if (cloud_.kind[i] == NodeKind::pore) n2 += un[c][i] * un[c][i];
       }
     norms.push_back(std::sqrt(n2));
+  }
+  if (mode) { // |u| of the last step per node, over its largest
+    *mode = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < dim; ++c) (*mode)[i] += un[c][i] * un[c][i];
+    *mode = mode->cwiseSqrt() / std::max(mode->cwiseSqrt().maxCoeff(), 1e-300);
   }
   return norms[steps - 1] / norms[steps - 1 - window];
 }

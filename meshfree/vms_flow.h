@@ -133,8 +133,8 @@ public:
   Eigen::VectorXd tau;                         // s
   double time = 0;
   int steps = 0;
-  // FGMRES iterations of all linear solves of the last advance() with LinearSolver::trilinos_block
-  // (0 otherwise)
+  // FGMRES iterations of all linear solves of the last advance() or perturbation_growth() with
+  // LinearSolver::trilinos_block (0 otherwise)
   int krylov_iterations() const { return last_krylov_iterations_; }
 
   const NodeCloud<dim>& cloud() const { return cloud_; }
@@ -156,7 +156,10 @@ public:
   // not changed. Stokes with the direct or the block solver and dt > 0 only (std::logic_error
   // otherwise). moving_grains.h uses it to
   // check a regenerated cloud (docs/meshfree.md §7b).
-  double perturbation_growth(int steps, int window, unsigned seed);
+  // mode (optional): |u| per node after the last step, over its largest value; where it is near
+  // 1 after a growth above 1, the growing mode lives.
+  double perturbation_growth(int steps, int window, unsigned seed,
+                             Eigen::VectorXd* mode = nullptr);
 
   // The fastest growth rate of the semi-discrete Stokes operator on this cloud, in units nu/h^2:
   // max over the generalized eigenvalues of M du/dt = -A u (A the steady Stokes matrix with
@@ -176,6 +179,10 @@ private:
   int last_krylov_iterations_ = 0;
   Point<dim> boundary_velocity(int node) const;
   void update_fine_scale(const std::array<Eigen::VectorXd, dim>& history, double beta0);
+  // b of the system that assemble() builds, without its Newton terms (which only Navier-Stokes
+  // has): all of a Stokes step's right-hand side, for the kept matrix of prepare_stokes
+  // (history: the BDF levels, e.g. 2 u^n - u^{n-1} / 2; beta0 enters the matrix only)
+  void right_hand_side(const std::array<Eigen::VectorXd, dim>& history, Eigen::VectorXd& b) const;
   void assemble(const std::array<Eigen::VectorXd, dim>& history, double beta0,
                 Eigen::SparseMatrix<double>& a, Eigen::VectorXd& b, bool newton = false) const;
 
@@ -204,8 +211,9 @@ private:
   void prepare_stokes(int k);
   // the block solver of this flow's settings (mass: rho beta0 / dt, 0 if steady)
   std::unique_ptr<BlockSchurKrylov> make_block_solver(double beta0) const;
-  // x = slot k's matrix^-1 b (prepare_stokes(k) first); x holds the guess for the block solver
-  void stokes_solve(int k, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  // x = slot k's matrix^-1 b (prepare_stokes(k) first); x holds the guess for the block solver,
+  // which stops at the relative residual `tolerance` (0: its setting, 1e-10)
+  void stokes_solve(int k, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance = 0);
   // extrapolation rows of the wall pressure: pore neighbours and their weights
   std::vector<std::vector<std::pair<int, double>>> wall_extrapolation_;
 };

@@ -127,6 +127,14 @@ TEST(BlockSolver, CloudCheckOfTheDenseBedFindsTheDirectGrowths) {
   const auto& gb = block.cloud_checks().last_growths;
   ASSERT_EQ(gd.size(), 2u);
   ASSERT_EQ(gb.size(), gd.size());
-  // a ratio of two norms of the perturbation 20 steps apart, each solve to 1e-10 relative
-  for (std::size_t k = 0; k < gd.size(); ++k) EXPECT_NEAR(gb[k] / gd[k], 1.0, 1e-6);
+  // a ratio of two norms of the perturbation 10 steps apart; the check's block solves stop at
+  // 1e-6 of the right-hand side (vms_flow.cc), and a growing mode grows their errors with it:
+  // measured 7e-6 on the decaying first cloud (x0.88), 2.6e-3 on the growing second (x17.6).
+  // 1 % keeps the comparison far inside the gap the check decides on (x0.8-0.88 against > x1.8)
+  for (std::size_t k = 0; k < gd.size(); ++k) {
+    std::printf("cloud check, try %zu: growth over the window x%.6g (direct), x%.6g (block)\n", k,
+                gd[k], gb[k]);
+    EXPECT_NEAR(gb[k] / gd[k], 1.0, 1e-2);
+    EXPECT_EQ(gb[k] > 1.0, gd[k] > 1.0); // the same decision
+  }
 }
