@@ -117,12 +117,20 @@ template <int dim> void MovingGrainFlow<dim>::generate(long long forced_seed) {
     unsigned best_seed = settings_.cloud.seed;
     bool passed = false;
     checks_.last_growths.clear();
+    checks_.last_mode_at.clear();
     for (int k = 0; k < settings_.check_tries && !passed; ++k) {
       const unsigned seed = settings_.cloud.seed + unsigned(k);
       build(seed);
-      const double g = flow->perturbation_growth(settings_.check_steps, settings_.check_window, 7);
+      Eigen::VectorXd mode;
+      const double g =
+          flow->perturbation_growth(settings_.check_steps, settings_.check_window, 7, &mode);
       ++checks_.checked;
       checks_.last_growths.push_back(g);
+      Eigen::Index top = 0;
+      mode.maxCoeff(&top);
+      std::array<double, 3> at{0, 0, 0};
+      for (int a = 0; a < dim; ++a) at[a] = cloud->x[top][a];
+      checks_.last_mode_at.push_back(at);
       passed = g <= settings_.check_max_growth;
       if (!passed) ++checks_.rejected;
       if (k == 0 || g < best_growth) {

@@ -15,6 +15,7 @@
 // inside a grain. Optionally (MovingCloudSettings::check_tries) every generated cloud is checked
 // for a growing mode of its air step and generated again with another lattice seed if it has
 // one (docs/meshfree.md §7b, "Narrow throats").
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct CloudCheckCounts {
   int unresolved = 0; // generations where every try grew (the least growing cloud was used)
   double largest_accepted_growth = 0;
   std::vector<double> last_growths; // of the tries of the last checked generation, in order
+  // where the perturbation was largest after the last step of each of these tries (m; z = 0 in
+  // 2D): in a growing cloud, where its growing mode lives
+  std::vector<std::array<double, 3>> last_mode_at;
 };
 
 template <int dim> class MovingGrainFlow {

@@ -406,8 +406,25 @@ int run_scene(const CommandLine& cl) {
   std::string stop = "end time reached";
   // air steps taken below the tau floor's stable range (BDF2 unstable there, vms_flow.h)
   long long below_floor_steps = 0;
-  int rejected_seen = assembly.air().cloud_checks().rejected,
-      unresolved_seen = assembly.air().cloud_checks().unresolved;
+  // a line on stderr for every generation whose cloud check rejected clouds (the first, then the
+  // regenerations): the seed used and where each growing try's mode lived
+  int rejected_seen = 0, unresolved_seen = 0;
+  auto report_rejections = [&](const std::string& when) {
+    const CloudCheckCounts& cc = assembly.air().cloud_checks();
+    if (cc.rejected == rejected_seen) return;
+    progress.finish();
+    std::cerr << "airgrain-meshfree: " << when << " " << cc.rejected - rejected_seen
+              << " cloud(s) had a growing mode; using lattice seed " << assembly.air().cloud_seed()
+              << (cc.unresolved > unresolved_seen ? " (every try grew: the least growing)" : "");
+    for (std::size_t k = 0; k < cc.last_growths.size(); ++k)
+      if (cc.last_growths[k] > p.assembly.cloud.check_max_growth)
+        std::cerr << (k == 0 ? "; growth x" : ", x") << cc.last_growths[k] << " at ("
+                  << cc.last_mode_at[k][0] << ", " << cc.last_mode_at[k][1] << ") m";
+    std::cerr << "\n";
+    rejected_seen = cc.rejected;
+    unresolved_seen = cc.unresolved;
+  };
+  report_rejections("first cloud:");
   double below_floor_first = -1;
   const double floor_min_dt =
       bdf2_min_step_over_tau_floor * p.assembly.flow.tau_dt_floor; // 0: no floor
@@ -434,17 +451,8 @@ int run_scene(const CommandLine& cl) {
       stop = std::string("numerical instability: ") + e.what();
       break;
     }
-    if (const CloudCheckCounts& cc = assembly.air().cloud_checks(); cc.rejected > rejected_seen) {
-      progress.finish();
-      std::cerr << "airgrain-meshfree: at t = " << dem.time - t0 << " s (air step "
-                << assembly.air_steps() << ") " << cc.rejected - rejected_seen
-                << " regenerated cloud(s) had a growing mode; using lattice seed "
-                << assembly.air().cloud_seed()
-                << (cc.unresolved > unresolved_seen ? " (every try grew: the least growing)" : "")
-                << "\n";
-      rejected_seen = cc.rejected;
-      unresolved_seen = cc.unresolved;
-    }
+    report_rejections("at t = " + std::to_string(dem.time - t0) + " s (air step " +
+                      std::to_string(assembly.air_steps()) + ")");
     if (r.below_tau_floor_range && below_floor_steps++ == 0) {
       below_floor_first = dem.time - t0;
       progress.finish();

@@ -137,4 +137,22 @@ TEST(BlockSolver, CloudCheckOfTheDenseBedFindsTheDirectGrowths) {
     EXPECT_NEAR(gb[k] / gd[k], 1.0, 1e-2);
     EXPECT_EQ(gb[k] > 1.0, gd[k] > 1.0); // the same decision
   }
+  // where the growing mode lives (CloudCheckCounts::last_mode_at): both solvers find the second
+  // cloud's at the same place, within two spacings of a grain surface (the modes of these clouds
+  // live on the pore nodes next to the surfaces of grains facing each other across a narrow
+  // throat, docs/meshfree.md §7b; the spot moves by less than h between the solvers because
+  // their amplitudes agree to 2.6e-3)
+  const auto& md = direct.cloud_checks().last_mode_at;
+  const auto& mb = block.cloud_checks().last_mode_at;
+  ASSERT_EQ(md.size(), 2u);
+  ASSERT_EQ(mb.size(), 2u);
+  const double h = bed.cloud.cloud.spacing;
+  const Point<2> spot(mb[1][0], mb[1][1]);
+  EXPECT_LT(block.cloud().difference(spot, Point<2>(md[1][0], md[1][1])).norm(), h);
+  double nearest = 1e300;
+  for (const auto& g : bed.grains)
+    nearest = std::min(nearest, block.cloud().difference(spot, g.centre).norm() - g.radius);
+  std::printf("growing mode of the second cloud at (%.6f, %.6f) m, %.2f h from a grain surface\n",
+              spot[0], spot[1], nearest / h);
+  EXPECT_LT(nearest, 2 * h);
 }
