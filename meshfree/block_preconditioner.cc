@@ -176,8 +176,7 @@ int BlockSchurKrylov::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, double
   Map(db.data(), size) = b;
   Map(dx.data(), size) = x;
   const double relative = tolerance > 0 ? tolerance : m.settings.tolerance;
-  dealii::SolverControl control(m.settings.max_iterations, relative * db.l2_norm(),
-                                false, false);
+  dealii::SolverControl control(m.settings.max_iterations, relative * db.l2_norm(), false, false);
   dealii::SolverFGMRES<dealii::Vector<double>> fgmres(
       control, dealii::SolverFGMRES<dealii::Vector<double>>::AdditionalData(m.settings.restart));
   try {

@@ -138,8 +138,7 @@ void VmsFlow<dim>::right_hand_side(const std::array<Eigen::VectorXd, dim>& histo
     const NodeKind kind = cloud_.kind[i];
     if (kind == NodeKind::pore) {
       // momentum: rho (beta0 u - history) / dt + ... = f
-      for (int c = 0; c < dim; ++c)
-        b[i * nf + c] = s.body_force[c] + rho * inv_dt * history[c][i];
+      for (int c = 0; c < dim; ++c) b[i * nf + c] = s.body_force[c] + rho * inv_dt * history[c][i];
     } else if (kind == NodeKind::grain_surface || kind == NodeKind::wall) {
       const Point<dim> ub = boundary_velocity(i); // no-slip with the rigid motion
       for (int c = 0; c < dim; ++c) b[i * nf + c] = ub[c];

@@ -152,14 +152,13 @@ public:
   // regeneration), returns |u|_2 (pore nodes) after the last step over |u|_2 `window` steps
   // earlier. Below 1: every mode the window sees decays; a growing mode of the step map (largest
   // |mu| > 1) makes it exceed 1 once steps - window steps have let the decaying part go.
-  // Costs two LU factorizations (or block preconditioners) and `steps` solves; the flow's state is
-  // not changed. Stokes with the direct or the block solver and dt > 0 only (std::logic_error
-  // otherwise). moving_grains.h uses it to
-  // check a regenerated cloud (docs/meshfree.md §7b).
+  // Costs two LU factorizations (or block preconditioners) and `steps` solves (the block
+  // solver's to a relative residual of 1e-6, docs/meshfree.md §7e); the flow's state is not
+  // changed. Stokes with the direct or the block solver and dt > 0 only (std::logic_error
+  // otherwise). moving_grains.h uses it to check a regenerated cloud (docs/meshfree.md §7b).
   // mode (optional): |u| per node after the last step, over its largest value; where it is near
   // 1 after a growth above 1, the growing mode lives.
-  double perturbation_growth(int steps, int window, unsigned seed,
-                             Eigen::VectorXd* mode = nullptr);
+  double perturbation_growth(int steps, int window, unsigned seed, Eigen::VectorXd* mode = nullptr);
 
   // The fastest growth rate of the semi-discrete Stokes operator on this cloud, in units nu/h^2:
   // max over the generalized eigenvalues of M du/dt = -A u (A the steady Stokes matrix with
