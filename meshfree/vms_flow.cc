@@ -273,6 +273,17 @@ template <int dim> int VmsFlow<dim>::advance() {
   Eigen::VectorXd b, x = Eigen::VectorXd::Zero(n * nf + (mean_zero_ ? 1 : 0));
   int used = -1;
   last_krylov_iterations_ = 0;
+  // x = A^-1 b with the factorization or preconditioner computed last (x: the guess)
+  auto solve = [&](const Eigen::VectorXd& rhs, Eigen::VectorXd& sol) {
+    if (s.solver == LinearSolver::direct)
+      sol = lu.solve(rhs);
+    else if (trilinos)
+      trilinos->solve(rhs, sol);
+    else if (block)
+      last_krylov_iterations_ += block->solve(rhs, sol);
+    else
+      sol = krylov.solveWithGuess(rhs, sol);
+  };
   for (int it = 0; it < s.max_iterations; ++it) {
     // (a kept Stokes matrix needs neither tau nor u' of the iterate: its b is the BDF history)
     if (!keep) update_fine_scale(history, beta0);
@@ -296,15 +307,10 @@ template <int dim> int VmsFlow<dim>::advance() {
       const Eigen::VectorXd defect = b - current * x;
       x += lu.solve(defect);
     } else if (linear && it > 0) {
-      // Stokes with an iterative solver: its preconditioner of the first iteration serves
-      Eigen::SparseMatrix<double> unused;
-      assemble(history, beta0, unused, b);
-      if (trilinos)
-        trilinos->solve(b, x);
-      else if (block)
-        last_krylov_iterations_ += block->solve(b, x);
-      else
-        x = krylov.solveWithGuess(b, x);
+      // Stokes with an iterative solver: its matrix and preconditioner of the first iteration
+      // serve, the iteration needs only the right-hand side
+      right_hand_side(history, b);
+      solve(b, x);
     } else {
       assemble(history, beta0, a_mat, b, newton);
       if (s.solver == LinearSolver::direct) {
@@ -322,14 +328,7 @@ template <int dim> int VmsFlow<dim>::advance() {
         krylov.setTolerance(1e-11);
         krylov.compute(a_mat);
       }
-      if (s.solver == LinearSolver::direct)
-        x = lu.solve(b);
-      else if (trilinos)
-        trilinos->solve(b, x);
-      else if (block)
-        last_krylov_iterations_ += block->solve(b, x);
-      else
-        x = krylov.solveWithGuess(b, x);
+      solve(b, x);
     }
     double change = 0, scale = 1e-300;
     const double w = linear ? 1.0 : s.relaxation;
