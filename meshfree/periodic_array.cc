@@ -58,6 +58,8 @@ struct ArrayDiscretization {
     flow.wall_pressure = c.wall_pressure;
     flow.wall_pressure_order = c.wall_pressure_order;
     flow.pressure_level = c.pressure_level;
+    flow.pressure_stabilization = c.pressure_stabilization;
+    flow.near_surface_stabilization = c.near_surface_stabilization;
     flow.solver = c.solver;
   }
   double edge;

@@ -41,6 +41,8 @@ struct PeriodicArrayCase {
   WallPressure wall_pressure = WallPressure::extrapolation;
   int wall_pressure_order = 0; // FlowSettings::wall_pressure_order (0: the stencil order)
   PressureLevel pressure_level = PressureLevel::pinned_node;
+  PressureStabilization pressure_stabilization = PressureStabilization::consistent;
+  double near_surface_stabilization = 2; // FlowSettings::near_surface_stabilization
   LinearSolver solver = LinearSolver::direct;
 };
 

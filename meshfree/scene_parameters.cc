@@ -63,6 +63,19 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "continuity equations kept, one multiplier) or pinned node (p = 0 at one "
                     "node, whose continuity equation is dropped; a slowly growing mode lives "
                     "next to it in the dense bed)");
+  prm.declare_entry("pressure stabilization", "laplacian near surfaces",
+                    Selection("laplacian near surfaces|consistent"),
+                    "continuity at the pore nodes: consistent, div u - (tau/rho)(Lap p - div grad "
+                    "p) = 0 everywhere (the residual-based form), or laplacian near surfaces, "
+                    "the same in the bulk and div u - f (tau/rho) Lap p = 0 at the pore nodes "
+                    "whose stencil holds a grain-surface or wall node (f: near-surface "
+                    "stabilization factor). With consistent, the one-sided div grad p next to "
+                    "throats narrower than ~1.5 h gives every cloud of a bed of a few hundred "
+                    "grains a growing mode (docs/meshfree.md §7e, §7f)");
+  prm.declare_entry("near-surface stabilization factor", "2", Double(0.5, 100),
+                    "f of laplacian near surfaces: 1 leaves a slowly growing mode (x1.06 over "
+                    "the check's window) in one of two clouds of the 960-grain bed, 2 none of "
+                    "the measured clouds (docs/meshfree.md §7f)");
   prm.declare_entry("tau time step floor", "0.0375", Double(0, 10),
                     "floor on the time step in the inertial term of tau, in units of the viscous "
                     "time h^2/nu: tau's 2 beta0/dt_air becomes 2 beta0/max(dt_air, this h^2/nu), "
@@ -152,6 +165,10 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.flow.pressure_level = prm.get("pressure level") == "zero mean"
                                        ? PressureLevel::zero_mean
                                        : PressureLevel::pinned_node;
+  s.assembly.flow.pressure_stabilization = prm.get("pressure stabilization") == "consistent"
+                                               ? PressureStabilization::consistent
+                                               : PressureStabilization::laplacian_near_surfaces;
+  s.assembly.flow.near_surface_stabilization = prm.get_double("near-surface stabilization factor");
   s.assembly.flow.density = prm.get_double("density");
   s.assembly.flow.viscosity = prm.get_double("viscosity");
   const double tau_floor = prm.get_double("tau time step floor");

@@ -39,6 +39,14 @@ void declare(dealii::ParameterHandler& prm) {
                     dealii::Patterns::Selection("extrapolation|normal momentum"),
                     "pressure at surface nodes: GMLS extrapolation from the pore nodes, or the "
                     "normal momentum equation (the first version; does not converge in 3D)");
+  prm.declare_entry("pressure stabilization", "consistent",
+                    dealii::Patterns::Selection("consistent|laplacian near surfaces"),
+                    "continuity at the pore nodes: the residual-based div u - (tau/rho)(Lap p - "
+                    "div grad p) = 0 everywhere, or div u - f (tau/rho) Lap p = 0 at the pore "
+                    "nodes next to the sphere (f: near-surface stabilization factor; the "
+                    "chain scene's choice, docs/meshfree.md §7f)");
+  prm.declare_entry("near-surface stabilization factor", "2", Double(0.5, 100),
+                    "f of laplacian near surfaces");
   prm.declare_entry("linear solver", "direct",
                     dealii::Patterns::Selection("direct|trilinos ilu|trilinos amg|trilinos block"),
                     "UMFPACK LU; Trilinos GMRES with Ifpack ILU(2) or ML AMG on the whole system; "
@@ -81,6 +89,10 @@ int run_study(const CommandLine& cl) {
   base.wall_pressure = prm.get("surface pressure") == "extrapolation"
                            ? WallPressure::extrapolation
                            : WallPressure::normal_momentum;
+  base.pressure_stabilization = prm.get("pressure stabilization") == "consistent"
+                                    ? PressureStabilization::consistent
+                                    : PressureStabilization::laplacian_near_surfaces;
+  base.near_surface_stabilization = prm.get_double("near-surface stabilization factor");
   const std::string solver = prm.get("linear solver");
   base.solver = solver == "direct"         ? LinearSolver::direct
                 : solver == "trilinos ilu" ? LinearSolver::trilinos_ilu

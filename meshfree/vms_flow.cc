@@ -32,6 +32,11 @@ VmsFlow<dim>::VmsFlow(const NodeCloud<dim>& cloud, const DifferentialOperators<d
   tau = Eigen::VectorXd::Zero(n);
   div_grad_ = ops.gradient[0] * ops.gradient[0];
   for (int c = 1; c < dim; ++c) div_grad_ += SparseRows(ops.gradient[c] * ops.gradient[c]);
+  near_surface_.assign(n, 0);
+  for (int i = 0; i < n; ++i)
+    for (SparseRows::InnerIterator it(ops.laplacian, i); it; ++it)
+      near_surface_[i] |=
+          cloud.kind[it.col()] == NodeKind::grain_surface || cloud.kind[it.col()] == NodeKind::wall;
   bool pressure_node = false;
   for (auto k : cloud.kind)
     pressure_node |= k == NodeKind::pressure_inlet || k == NodeKind::pressure_outlet;
@@ -206,10 +211,16 @@ void VmsFlow<dim>::assemble(const std::array<Eigen::VectorXd, dim>& history, dou
       for (int c = 0; c < dim; ++c)
         for (It it(ops_.gradient[c], i); it; ++it)
           t.emplace_back(prow, var(it.col(), c), it.value());
+      // -(tau/rho)(Lap p - div grad p); next to no-slip nodes -f (tau/rho) Lap p
+      // (PressureStabilization::laplacian_near_surfaces)
+      const bool wide =
+          s.pressure_stabilization == PressureStabilization::consistent || !near_surface_[i];
+      const double c_lap = (wide ? 1.0 : s.near_surface_stabilization) * tau[i] / rho;
       for (It it(ops_.laplacian, i); it; ++it)
-        t.emplace_back(prow, var(it.col(), dim), -tau[i] / rho * it.value());
-      for (It it(div_grad_, i); it; ++it)
-        t.emplace_back(prow, var(it.col(), dim), tau[i] / rho * it.value());
+        t.emplace_back(prow, var(it.col(), dim), -c_lap * it.value());
+      if (wide)
+        for (It it(div_grad_, i); it; ++it)
+          t.emplace_back(prow, var(it.col(), dim), tau[i] / rho * it.value());
     } else if (kind == NodeKind::grain_surface || kind == NodeKind::wall) {
       const Point<dim>& nrm = cloud_.normal[i];
       for (int c = 0; c < dim; ++c) t.emplace_back(var(i, c), var(i, c), 1.0);

@@ -52,6 +52,23 @@ enum class WallPressure { normal_momentum, extrapolation };
 //               them (div(u_h + u') + m = 0: a uniform source of the size of the discrete
 //               incompatibility) and sum_pore p = 0.
 enum class PressureLevel { pinned_node, zero_mean };
+// The pressure-stabilization term of the continuity equation at a pore node:
+//  consistent:              div u_h - (tau/rho)(Lap p_h - div grad p_h) = 0 at every pore node
+//                           (the header's derivation);
+//  laplacian_near_surfaces: the same in the bulk; at a pore node whose stencil holds a no-slip
+//                           node (grain surface or wall) the div grad p_h part, the discrete
+//                           div R_m of the fine scale, is dropped and the rest scaled by
+//                           f = near_surface_stabilization:
+//                             div u_h - f (tau/rho) Lap p_h = 0,
+//                           Brezzi-Pitkaranta's form, consistent as far as the exact Lap p is
+//                           zero (Stokes: Lap p = div f = 0; Navier-Stokes: Lap p =
+//                           -rho grad u : grad u^T, an O(tau |grad u|^2) source). With the
+//                           one-sided stencils of the first pore layer, div grad p_h there
+//                           makes the term anti-dissipative at throats narrower than ~1.5 h:
+//                           measured on settled beds of 240 and 960 grains, every cloud had a
+//                           growing mode of the step map with consistent (x17 .. x4e5 over 20
+//                           steps), none with this (docs/meshfree.md §7f).
+enum class PressureStabilization { consistent, laplacian_near_surfaces };
 
 struct FlowSettings {
   double density = 1.2;                      // kg/m^3 (air, Table II)
@@ -97,6 +114,11 @@ struct FlowSettings {
   // stencils of find_neighbours (docs/meshfree.md §5b: +65 nu/h^2 -> none)
   double wall_pressure_stencil_factor = 1;
   PressureLevel pressure_level = PressureLevel::pinned_node;
+  PressureStabilization pressure_stabilization = PressureStabilization::consistent;
+  // f of laplacian_near_surfaces: div u_h - f (tau/rho) Lap p_h = 0 next to no-slip nodes.
+  // Measured (docs/meshfree.md §7f): 1 removes the growing modes of the 240-grain bed's clouds
+  // but leaves x1.06 over the check's window on one of two clouds of the 960-grain bed; 2 none
+  double near_surface_stabilization = 2;
   // Navier-Stokes: Picard iterations before Newton's in every advance() (-1: Picard only). It
   // acts in the steady solve (dt = 0) and in each unsteady BDF step alike (the nonlinear
   // iterations of a step restart at 0: its first newton_after iterations are Picard), e.g. the
@@ -191,7 +213,9 @@ private:
   std::array<Eigen::VectorXd, dim> u_old_;    // u^{n-1} for BDF2
   std::array<Eigen::VectorXd, dim> residual_; // r_h (momentum residual without grad p)
   SparseRows div_grad_;                       // sum_c G_c G_c: the wide Laplacian
-  int pinned_ = -1;                           // PressureLevel::pinned_node: the node; -1: none
+  // nodes whose Laplacian stencil holds a no-slip node (PressureStabilization)
+  std::vector<char> near_surface_;
+  int pinned_ = -1;        // PressureLevel::pinned_node: the node; -1: none
   bool mean_zero_ = false; // PressureLevel::zero_mean with no pressure planes: one multiplier
   // Stokes with the direct or the block solver: the matrix depends only on dt and beta0 (tau is
   // fixed by them), so its LU (or block preconditioner) is kept while they stay; UMFPACK's solve

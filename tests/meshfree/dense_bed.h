@@ -21,10 +21,11 @@ struct Bed {
   double dem_dt = 0; // s, the DEM step (the scene's air steps are multiples of it)
 };
 
-inline Bed settled_bed() {
+// per_row 12: the small scene's 60 grains; larger: a wider bed of the same five rows
+inline Bed settled_bed(int per_row = 12) {
   PlaneBedSettings b; // the small scene: 60 grains, 12 per row, 330 +- 33 um
-  b.grains = 60;
-  b.width = 12 * (b.diameter + b.spread) * (1 + b.gap);
+  b.grains = 5 * per_row;
+  b.width = per_row * (b.diameter + b.spread) * (1 + b.gap);
   b.floor = 0.5 * b.diameter;
   DemSettings ds;
   ds.grain_material.youngs_modulus = 5e7;

@@ -7,6 +7,7 @@
 // 1-8 grow x1.33 per step, seed 6 x1.7; with one layer per throat none of the eight). Two remedies,
 // both used by the scene: the layer separation rule of node_cloud.h (one layer per narrow throat)
 // and the cloud check of moving_grains.h (another lattice seed when the step map of a cloud grows).
+#include <array>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -126,4 +127,50 @@ TEST(NarrowThroats, WhenEveryTryGrowsTheLeastGrowingCloudIsUsed) {
   ASSERT_EQ(again.cloud().size(), flow.cloud().size());
   for (std::size_t i = 0; i < flow.cloud().size(); ++i)
     EXPECT_EQ((again.cloud().x[i] - flow.cloud().x[i]).norm(), 0.0);
+}
+
+// The pressure stabilization next to the surfaces (vms_flow.h, PressureStabilization). With the
+// consistent form, div grad p_h of the first pore layer's one-sided stencils makes the continuity
+// term anti-dissipative across throats narrower than ~1.5 h: the throat modes above, and in a bed
+// of a few hundred grains one in every cloud (docs/meshfree.md §7e). With div u - f (tau/rho)
+// Lap p = 0 at those nodes (f = 2, the scene's) the same clouds decay. Both forms are computed,
+// so that the test fails if the bed stops having the mode it is about (the consistent growth
+// must exceed 1) as much as if the remedy stops removing it. Measured with a scratch driver of
+// the same bed: the 240-grain cloud x3.8e5 (consistent) against x0.85; 960 grains (not here:
+// 75 s a cloud) x276 and more on four of four clouds against x0.81 (two clouds).
+TEST(NarrowThroats, TheLaplacianNearSurfacesRemovesTheThroatModes) {
+  auto growths = [](const Bed& bed, unsigned seed, double layer_separation, LinearSolver solver) {
+    std::array<double, 2> g{};
+    for (int k = 0; k < 2; ++k) {
+      FlowSettings fs = scene_air(bed);
+      fs.solver = solver;
+      fs.pressure_stabilization = k == 0 ? PressureStabilization::consistent
+                                         : PressureStabilization::laplacian_near_surfaces;
+      MovingCloudSettings<2> ms = bed.cloud;
+      ms.cloud.seed = seed;
+      ms.cloud.layer_separation = layer_separation;
+      ms.check_tries = 1;
+      const MovingGrainFlow<2> flow(ms, fs, bed.grains);
+      g[k] = flow.cloud_checks().last_growths.at(0);
+    }
+    return g;
+  };
+  // the 60-grain bed, lattice seed 3 with both throat layers (the first test's x287)
+  const auto small = growths(settled_bed(), 3, 0.0, LinearSolver::direct);
+  // 240 grains (48 per row), seed 1, one layer per throat: the scene's rule; the block solver
+  // (UMFPACK's check of this cloud takes 227 s, the block solver's 12-16 s, with the same growth
+  // to 1 %, meshfree_block_solver_test)
+  const auto wide = growths(settled_bed(48), 1, 0.5, LinearSolver::trilinos_block);
+  std::printf("growth over 20 of 60 steps, consistent against laplacian near surfaces: 60 grains "
+              "(seed 3, both layers) x%.4g against x%.4f; 240 grains (seed 1) x%.4g against "
+              "x%.4f\n",
+              small[0], small[1], wide[0], wide[1]);
+  airgrain::testing::report_measured(
+      "meshfree 240-grain bed, laplacian near surfaces: perturbation growth over 20 steps", wide[1],
+      0.85, 0.1, "decaying (consistent: x3.8e5)");
+  EXPECT_GT(small[0], 1.0);
+  EXPECT_GT(wide[0], 1.0);
+  // a stable step map shrinks the perturbation (the bound of the first test)
+  EXPECT_LT(small[1], 1.0);
+  EXPECT_LT(wide[1], 1.0);
 }
