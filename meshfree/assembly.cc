@@ -137,8 +137,10 @@ AirStepReport AirGrainAssembly::step() {
   loads_seconds_ += seconds_since(t0);
   r.dt_air = dt_air_;
   r.dem_steps = k_;
-  r.below_tau_floor_range = settings_.flow.tau_dt_floor > 0 &&
-                            dt_air_ < bdf2_min_step_over_tau_floor * settings_.flow.tau_dt_floor;
+  r.below_tau_floor_range =
+      settings_.flow.pressure_stabilization == PressureStabilization::consistent &&
+      settings_.flow.tau_dt_floor > 0 &&
+      dt_air_ < bdf2_min_step_over_tau_floor * settings_.flow.tau_dt_floor;
   t0 = std::chrono::steady_clock::now();
   dem_.run(k_);
   dem_seconds_ += seconds_since(t0);

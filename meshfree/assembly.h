@@ -55,6 +55,7 @@ struct AirStepReport {
   double courant = 0;     // max |u| dt_air / h after the step
   double grain_shift = 0; // max grain speed dt_air / h
   // dt_air < bdf2_min_step_over_tau_floor x the tau floor (vms_flow.h): BDF2 is unstable there
+  // with the consistent pressure stabilization (false with the Laplacian one)
   bool below_tau_floor_range = false;
 };
 

@@ -180,18 +180,22 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.flow.tau_dt_floor = tau_floor * s.assembly.cloud.cloud.spacing *
                                  s.assembly.cloud.cloud.spacing * s.assembly.flow.density /
                                  s.assembly.flow.viscosity;
-  // BDF2 steps below 0.27 x the floor are unstable (vms_flow.h): a largest air step there makes
+  // BDF2 steps below 0.27 x the floor are unstable with the consistent pressure stabilization
+  // (vms_flow.h; the Laplacian form next to the surfaces is not: meshfree_small_step_test), so
+  // there a largest air step below it makes
   // every step unstable, which is decided here; a step that adapts below it later is warned about
   // by the run (scene_run.cc)
   const double min_dt = bdf2_min_step_over_tau_floor * s.assembly.flow.tau_dt_floor;
-  if (s.assembly.flow.tau_dt_floor > 0 && s.assembly.max_air_dt < min_dt)
+  if (s.assembly.flow.pressure_stabilization == PressureStabilization::consistent &&
+      s.assembly.flow.tau_dt_floor > 0 && s.assembly.max_air_dt < min_dt)
     throw InputError(file, "Air/time step", std::to_string(s.assembly.max_air_dt),
                      ">= " + std::to_string(min_dt) +
                          " s = " + std::to_string(bdf2_min_step_over_tau_floor) +
                          " x Air/tau time step floor (" + std::to_string(tau_floor) +
                          " h^2/nu = " + std::to_string(s.assembly.flow.tau_dt_floor) +
-                         " s at this spacing; BDF2 is unstable below, docs/meshfree.md §7b), or "
-                         "Air/tau time step floor = 0");
+                         " s at this spacing; BDF2 is unstable below with the consistent pressure "
+                         "stabilization, docs/meshfree.md §7b), or Air/tau time step floor = 0, or "
+                         "Air/pressure stabilization = laplacian near surfaces");
   prm.enter_subsection("Run");
   s.end_time = prm.get_double("end time");
   // no air step (the set-up and the t = 0 analysis only): no cloud to protect, so no cloud check

@@ -78,12 +78,13 @@ TEST(MeshfreeScene, BadInputExitsWithTwoAndKeepsTheRunDirectory) {
             2);
   EXPECT_NE(out.find("Assembly/diameter spread"), std::string::npos) << out;
   EXPECT_NE(out.find("0.0002"), std::string::npos) << out;
-  // a largest air step below 0.27 x the tau floor (7.5e-6 s at 6/d: 2.02e-6 s), where BDF2 is
-  // unstable (docs/meshfree.md §7b), is refused before anything runs
-  EXPECT_EQ(
-      run(small_case + " --output " + dir.string() + " --overwrite" + " --set 'Air/time step=1e-6'",
-          out),
-      2);
+  // with the consistent pressure stabilization, a largest air step below 0.27 x the tau floor
+  // (7.5e-6 s at 6/d: 2.02e-6 s), where BDF2 is unstable (docs/meshfree.md §7b), is refused
+  // before anything runs (the scene's default Laplacian form near the surfaces is stable there)
+  EXPECT_EQ(run(small_case + " --output " + dir.string() + " --overwrite" +
+                    " --set 'Air/time step=1e-6' --set 'Air/pressure stabilization=consistent'",
+                out),
+            2);
   EXPECT_NE(out.find("Air/time step"), std::string::npos) << out;
   EXPECT_NE(out.find("tau time step floor"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(dir / "keep.txt"));

@@ -22,8 +22,11 @@ namespace {
 // zero-mean pressure, Stokes, no drive: the homogeneous problem, whose solution must decay): a
 // random velocity on the pore nodes, then `steps` air steps of dt (BDF1, then BDF2 as in the
 // scene) with tau's time-step floor `tau_floor` (s). Returns |u|_2 over the pore nodes per step.
-std::vector<double> perturbation_norms(const Bed& bed, double dt, double tau_floor, int steps) {
+std::vector<double>
+perturbation_norms(const Bed& bed, double dt, double tau_floor, int steps,
+                   PressureStabilization stabilization = PressureStabilization::consistent) {
   FlowSettings fs;
+  fs.pressure_stabilization = stabilization;
   fs.model = FlowModel::stokes;
   fs.wall_pressure_order = 1;
   fs.pressure_level = PressureLevel::zero_mean;
@@ -86,4 +89,40 @@ TEST(DenseBed, TauTimeStepFloorRemovesTheSlowModeAtSmallSteps) {
   EXPECT_GT(classic, 1.0);
   // with the floor every mode decays: the perturbation shrinks over the window (measured 0.868)
   EXPECT_LT(floored, 1.0);
+}
+
+// BDF2 below 0.27 x the tau floor (vms_flow.h, bdf2_min_step_over_tau_floor): with the consistent
+// pressure stabilization a complex pair lambda ~ (0.42 +- 1.8 i) / tau of the semi-discrete
+// operator is not damped there, so the scene refused such steps. With the Laplacian form next to
+// the surfaces (PressureStabilization::laplacian_near_surfaces, the scene's default since the
+// thirteenth session) the pair is gone: measured with a scratch driver on this bed's lattice seeds
+// 1-6 at dt = 0.1, 0.25, 0.5 and 1 DEM step (0.015-0.15 x the floor) every perturbation decays
+// (x0.92-0.97 over 20 steps; the consistent form at 1 DEM step grows on two of six, x1.056 and
+// x2.26), and on the 240-grain bed's seeds 1-2 at 1 DEM step (x0.96). Here: one DEM step
+// (1.13e-6 s = 0.15 x the floor), 60 steps, the last 20. Both are computed so that the test fails
+// if this bed stops showing the pair as much as if the remedy stops removing it.
+TEST(DenseBed, LaplacianNearSurfacesKeepsBdf2StableBelowTheFloorRange) {
+  Bed bed = settled_bed();
+  bed.cloud.cloud.seed = 5; // a seed whose consistent step map grows at this step (x2.26)
+  const double h = bed.cloud.cloud.spacing, nu = 1.82e-5 / 1.2;
+  const double floor = 0.0375 * h * h / nu; // the scene's default, s
+  const double dt = bed.dem_dt;
+  ASSERT_LT(dt, bdf2_min_step_over_tau_floor * floor);
+  const int steps = 60, window = 20;
+  auto growth = [&](PressureStabilization ps) {
+    const auto n = perturbation_norms(bed, dt, floor, steps, ps);
+    return n[steps - 1] / n[steps - 1 - window];
+  };
+  const double consistent = growth(PressureStabilization::consistent);
+  const double laplacian = growth(PressureStabilization::laplacian_near_surfaces);
+  std::printf("perturbation |u|_2 over the last %d of %d BDF2 steps of %.3g s (%.2f x the tau "
+              "floor): consistent x%.4f, laplacian near surfaces x%.4f\n",
+              window, steps, dt, dt / floor, consistent, laplacian);
+  airgrain::testing::report_measured(
+      "meshfree dense bed, dt 0.15 x tau floor, laplacian near surfaces: growth over 20 steps",
+      laplacian, 0.92, 0.05, "decaying (consistent: growing)");
+  EXPECT_GT(consistent, 1.0);
+  // 1: a stable step map shrinks the perturbation; at this small step the slowest physical modes
+  // decay by only ~0.3 % per step, so the measured value lies near 0.92, not the 0.82 of 4 steps
+  EXPECT_LT(laplacian, 1.0);
 }
