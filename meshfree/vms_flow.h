@@ -134,7 +134,9 @@ struct FlowSettings {
 // dt / tau >= 0.8 (docs/meshfree.md §7b, measured), i.e. dt >= 0.8 / 3 floor = 0.27 floor. Air
 // steps below this fraction of FlowSettings::tau_dt_floor are unstable (measured: floor 5e-6 s at
 // dt 1.13e-6 s grows x1.043 per step); the scene refuses a largest step below it and warns when
-// its adaptive step drops below it (meshfree/scene_parameters.cc, scene_run.cc).
+// its adaptive step drops below it (meshfree/scene_parameters.cc, scene_run.cc). All this with
+// PressureStabilization::consistent; with laplacian_near_surfaces the pair is not there
+// (measured down to 0.015 x the floor, docs/meshfree.md §7f).
 constexpr double bdf2_min_step_over_tau_floor = 0.27;
 
 template <int dim> class VmsFlow {

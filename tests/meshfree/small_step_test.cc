@@ -103,7 +103,9 @@ TEST(DenseBed, TauTimeStepFloorRemovesTheSlowModeAtSmallSteps) {
 // if this bed stops showing the pair as much as if the remedy stops removing it.
 TEST(DenseBed, LaplacianNearSurfacesKeepsBdf2StableBelowTheFloorRange) {
   Bed bed = settled_bed();
-  bed.cloud.cloud.seed = 5; // a seed whose consistent step map grows at this step (x2.26)
+  // a seed whose consistent step map grows at this step (scratch driver's cloud: x2.26; this
+  // test's: x35.5 against x0.918)
+  bed.cloud.cloud.seed = 5;
   const double h = bed.cloud.cloud.spacing, nu = 1.82e-5 / 1.2;
   const double floor = 0.0375 * h * h / nu; // the scene's default, s
   const double dt = bed.dem_dt;
