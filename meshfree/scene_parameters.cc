@@ -181,10 +181,10 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
                                  s.assembly.cloud.cloud.spacing * s.assembly.flow.density /
                                  s.assembly.flow.viscosity;
   // BDF2 steps below 0.27 x the floor are unstable with the consistent pressure stabilization
-  // (vms_flow.h; the Laplacian form next to the surfaces is not: meshfree_small_step_test), so
-  // there a largest air step below it makes
-  // every step unstable, which is decided here; a step that adapts below it later is warned about
-  // by the run (scene_run.cc)
+  // (vms_flow.h; the Laplacian form next to the surfaces is stable there:
+  // meshfree_small_step_test). With it, a largest air step below that makes every step unstable,
+  // which is decided here; a step that adapts below it later is warned about by the run
+  // (scene_run.cc)
   const double min_dt = bdf2_min_step_over_tau_floor * s.assembly.flow.tau_dt_floor;
   if (s.assembly.flow.pressure_stabilization == PressureStabilization::consistent &&
       s.assembly.flow.tau_dt_floor > 0 && s.assembly.max_air_dt < min_dt)

@@ -9,8 +9,10 @@
 // while the momentum equation holds with the wide div(grad), so continuity becomes
 //   div u_h - (tau/rho) (Lap p_h - div grad p_h) = 0,
 // an O(h^m)-consistent term that stabilizes equal-order velocity-pressure collocation (no
-// checkerboard modes). Because R_m is zero at converged pore nodes, u' (and its advection) acts
-// only during the Picard iterations; it is no subgrid model at convergence (see docs/meshfree.md).
+// checkerboard modes; next to no-slip nodes FlowSettings::pressure_stabilization may replace it
+// by f (tau/rho) Lap p_h, which narrow throats need, docs/meshfree.md §7f). Because R_m is zero
+// at converged pore nodes, u' (and its advection) acts only during the Picard iterations; it is
+// no subgrid model at convergence (see docs/meshfree.md).
 //   tau = [ (2 beta_0/max(dt, dt_floor))^2 + (2 |u_h + u'| / h)^2 + (C_tau nu / h^2)^2 ]^(-1/2)
 // (dt_floor = FlowSettings::tau_dt_floor, 0 by default: the classic tau).
 // Time: BDF2 (BDF1 on the first step), or the steady equations (dt = 0). Nonlinearity: Picard
