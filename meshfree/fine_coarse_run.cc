@@ -11,6 +11,7 @@
 #include "core/number_list.h"
 #include "core/series_csv.h"
 #include "coupled/air_forces.h"
+#include "meshfree/linear_solver_choice.h"
 #include "meshfree/random_packing.h"
 
 namespace airgrain::meshfree {
@@ -61,7 +62,7 @@ void declare_fine_coarse(dealii::ParameterHandler& prm) {
   prm.declare_entry("nodes per diameter", "4, 5, 6", List(Double(2, 20)),
                     "node spacings of the mesh-free runs, as nodes per sphere diameter");
   prm.declare_entry("stencil order", "2", Integer(2, 4), "GMLS polynomial order");
-  prm.declare_entry("linear solver", "direct", Selection("direct|trilinos block"),
+  prm.declare_entry("linear solver", "direct", Selection(linear_solver_names(false)),
                     "UMFPACK LU (fails from ~8e3 nodes at solid fraction 0.35-0.4, 10 nodes per "
                     "diameter), or FGMRES with the block-triangular ML AMG preconditioner "
                     "(docs/meshfree.md §5)");
@@ -83,8 +84,7 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
   base.min_gap = prm.get_double("minimum gap");
   base.packing_seed = static_cast<unsigned>(prm.get_integer("packing seed"));
   base.order = static_cast<int>(prm.get_integer("stencil order"));
-  base.solver =
-      prm.get("linear solver") == "direct" ? LinearSolver::direct : LinearSolver::trilinos_block;
+  base.solver = linear_solver_from_name(prm.get("linear solver"));
   const auto npd = number_list(prm.get("nodes per diameter"));
   prm.leave_subsection();
   // dimensionless as random_packing_flow: d = mu = 1, f = -dp/dx = 1, Stokes (rho = 1 enters the

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "meshfree/linear_solver_choice.h"
 
 namespace airgrain::meshfree {
 
@@ -98,7 +99,7 @@ void declare_scene_parameters(dealii::ParameterHandler& prm) {
                     "docs/meshfree.md §7b)");
   prm.declare_entry("model", "navier stokes", Selection("navier stokes|stokes"),
                     "flow equations of the air");
-  prm.declare_entry("linear solver", "direct", Selection("direct|trilinos block"),
+  prm.declare_entry("linear solver", "direct", Selection(linear_solver_names(false)),
                     "UMFPACK LU (cost grows like N^2.2), or FGMRES with the block-triangular "
                     "preconditioner (ML AMG on the velocity block and on the SIMPLE pressure "
                     "Schur complement; meshfree/block_preconditioner.h, docs/meshfree.md §5)");
@@ -159,8 +160,7 @@ SceneParameters read_scene_parameters(dealii::ParameterHandler& prm, const std::
   s.assembly.cloud.check_tries = int(prm.get_integer("cloud check tries"));
   s.assembly.flow.model =
       prm.get("model") == "stokes" ? FlowModel::stokes : FlowModel::navier_stokes;
-  s.assembly.flow.solver =
-      prm.get("linear solver") == "direct" ? LinearSolver::direct : LinearSolver::trilinos_block;
+  s.assembly.flow.solver = linear_solver_from_name(prm.get("linear solver"));
   s.assembly.flow.wall_pressure_order = int(prm.get_integer("surface pressure order"));
   s.assembly.flow.pressure_level = prm.get("pressure level") == "zero mean"
                                        ? PressureLevel::zero_mean

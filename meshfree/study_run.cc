@@ -14,6 +14,7 @@
 #include "core/run_directory.h"
 #include "core/series_csv.h"
 #include "meshfree/fine_coarse_run.h"
+#include "meshfree/linear_solver_choice.h"
 #include "meshfree/periodic_array.h"
 
 namespace airgrain::meshfree {
@@ -48,7 +49,7 @@ void declare(dealii::ParameterHandler& prm) {
   prm.declare_entry("near-surface stabilization factor", "2", Double(0.5, 100),
                     "f of laplacian near surfaces");
   prm.declare_entry("linear solver", "direct",
-                    dealii::Patterns::Selection("direct|trilinos ilu|trilinos amg|trilinos block"),
+                    dealii::Patterns::Selection(linear_solver_names(true)),
                     "UMFPACK LU; Trilinos GMRES with Ifpack ILU(2) or ML AMG on the whole system; "
                     "or FGMRES with the block-triangular preconditioner (ML AMG on the velocity "
                     "block and on an approximate pressure Schur complement, "
@@ -93,11 +94,7 @@ int run_study(const CommandLine& cl) {
                                     ? PressureStabilization::consistent
                                     : PressureStabilization::laplacian_near_surfaces;
   base.near_surface_stabilization = prm.get_double("near-surface stabilization factor");
-  const std::string solver = prm.get("linear solver");
-  base.solver = solver == "direct"         ? LinearSolver::direct
-                : solver == "trilinos ilu" ? LinearSolver::trilinos_ilu
-                : solver == "trilinos amg" ? LinearSolver::trilinos_amg
-                                           : LinearSolver::trilinos_block;
+  base.solver = linear_solver_from_name(prm.get("linear solver"));
   const double reynolds = prm.get_double("reynolds number");
   const auto npd = number_list(prm.get("nodes per diameter"));
   const auto orders = number_list(prm.get("stencil orders"));

@@ -22,3 +22,5 @@ target_compile_definitions(meshfree_scene_restart_test PRIVATE
   AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>" AIRGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(meshfree_scene_restart_test airgrain-meshfree)
 airgrain_add_test(meshfree_block_solver_test validation SOURCES block_solver_test.cc LIBS airgrain_meshfree)
+airgrain_add_test(meshfree_linear_solver_choice_test unit SOURCES linear_solver_choice_test.cc
+                  LIBS airgrain_meshfree_app)
