@@ -71,7 +71,8 @@ inline double di_felice_k(double rho, double mu, double phi, double slip, double
 //       / (1 + 10^(3 phi_s) Re^(-(1 + 4 phi_s)/2)),
 // so k = 3 pi mu d phi F. It tends to Stokes' 3 pi mu d w for an isolated sphere and lies above
 // Ergun in the Stokes limit (x 1.28 at phi_s = 0.4: Ergun's 150 fits real packed beds, not
-// random arrays).
+// random arrays). Checked term by term against an independent implementation, OpenFOAM's
+// multiphaseEuler Beetstra drag model (C_d Re = 24 phi (F0 + F1) on the same superficial Re).
 inline double beetstra_k(double rho, double mu, double phi, double slip, double d) {
   const double phi_s = 1 - phi;
   double f = 10 * phi_s / (phi * phi) + phi * phi * (1 + 1.5 * std::sqrt(phi_s));
