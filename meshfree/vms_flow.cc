@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -17,6 +18,29 @@
 #include "meshfree/trilinos_solver.h"
 
 namespace airgrain::meshfree {
+
+namespace {
+// The error of a failed UMFPACK factorization: the system's size and what UMFPACK's status says
+// (umfpack.h), so that a run that outgrows the direct solver says so and names the way out.
+std::string umfpack_failure(const Eigen::UmfPackLU<Eigen::SparseMatrix<double>>& lu,
+                            const Eigen::SparseMatrix<double>& a) {
+  const int status = lu.umfpackFactorizeReturncode();
+  std::string reason;
+  switch (status) {
+  case UMFPACK_ERROR_out_of_memory:
+    reason = "out of memory (the LU fill of this node cloud does not fit)";
+    break;
+  case UMFPACK_WARNING_singular_matrix:
+    reason = "the matrix is singular (a node without a working stencil, or no pressure level)";
+    break;
+  default:
+    reason = "UMFPACK status " + std::to_string(status) + " (umfpack.h)";
+  }
+  return "VMS flow: sparse LU (UMFPACK) failed on the " + std::to_string(a.rows()) +
+         "-unknown system with " + std::to_string(a.nonZeros()) + " nonzeros: " + reason +
+         "; 'linear solver = trilinos block' solves it iteratively";
+}
+} // namespace
 
 template <int dim>
 VmsFlow<dim>::VmsFlow(const NodeCloud<dim>& cloud, const DifferentialOperators<dim>& ops,
@@ -327,8 +351,7 @@ template <int dim> int VmsFlow<dim>::advance() {
       if (s.solver == LinearSolver::direct) {
         if (it == 0) lu.analyzePattern(a_mat);
         lu.factorize(a_mat);
-        if (lu.info() != Eigen::Success)
-          throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
+        if (lu.info() != Eigen::Success) throw std::runtime_error(umfpack_failure(lu, a_mat));
       } else if (trilinos) {
         trilinos->compute(a_mat);
       } else if (block) {
@@ -411,7 +434,7 @@ template <int dim> void VmsFlow<dim>::prepare_stokes(int k) {
     stokes_lu_[k]->analyzePattern(stokes_matrix_[k]);
     stokes_lu_[k]->factorize(stokes_matrix_[k]);
     if (stokes_lu_[k]->info() != Eigen::Success)
-      throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
+      throw std::runtime_error(umfpack_failure(*stokes_lu_[k], stokes_matrix_[k]));
   }
   stokes_dt_[k] = settings_.dt;
 }
@@ -500,7 +523,7 @@ template <int dim> double VmsFlow<dim>::stokes_growth_rate() const {
   Eigen::VectorXd unused;
   stokes.assemble(zero, 1.0, a_mat, unused);
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu(a_mat);
-  if (lu.info() != Eigen::Success) throw std::runtime_error("VMS flow: sparse LU (UMFPACK) failed");
+  if (lu.info() != Eigen::Success) throw std::runtime_error(umfpack_failure(lu, a_mat));
   // B = P A^-1 M P^T on the pore velocities P (M = rho there): B x = x / lambda
   std::vector<int> dofs;
   for (int i = 0; i < n; ++i)
