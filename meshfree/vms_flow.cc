@@ -28,7 +28,10 @@ std::string umfpack_failure(const Eigen::UmfPackLU<Eigen::SparseMatrix<double>>&
   std::string reason;
   switch (status) {
   case UMFPACK_ERROR_out_of_memory:
-    reason = "out of memory (the LU fill of this node cloud does not fit)";
+    // measured (docs/meshfree.md §6): on the packing of 39 816 unknowns that stops here, the
+    // 64-bit-index umfpack_dl factorizes the same matrix with 4.3 GB (16 min, 24 GB machine)
+    reason = "out of memory (the LU fill of this node cloud is beyond what the 32-bit-index "
+             "UMFPACK can address, whatever the machine's memory)";
     break;
   case UMFPACK_WARNING_singular_matrix:
     reason = "the matrix is singular (a node without a working stencil, or no pressure level)";
