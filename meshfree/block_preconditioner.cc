@@ -6,6 +6,8 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <Eigen/SparseLU>
+
 #include "core/mpi_session.h"
 #include "meshfree/trilinos_solver.h"
 
@@ -40,8 +42,27 @@ struct BlockSchurKrylov::Impl {
   SparseMatrix b1; // velocity rows, pressure columns
   dealii::TrilinosWrappers::SparseMatrix velocity, schur;
   dealii::TrilinosWrappers::PreconditionAMG velocity_amg, schur_amg;
+  // least_squares_commutator: M = C - B2 D^-1 A D^-1 B1 as its factors, and L's LU
+  SparseMatrix b2, stabilization, va; // B2, C (without the pinned row), A
+  Eigen::VectorXd dinv;
+  Eigen::SparseLU<SparseMatrix> schur_lu;
+  double pin_diagonal = 0; // L at the pinned node
   // work vectors of the preconditioner
   mutable dealii::Vector<double> ru, yu, rp, yp;
+
+  // y_p = S~^-1 r_p: one V-cycle on S~, or for the least-squares commutator L^-1 M L^-1
+  void schur_vmult(dealii::Vector<double>& y, const dealii::Vector<double>& r) const {
+    if (settings.schur != SchurApproximation::least_squares_commutator) {
+      schur_amg.vmult(y, r);
+      return;
+    }
+    Map yv(y.begin(), n);
+    yv = schur_lu.solve(ConstMap(r.begin(), n));
+    Eigen::VectorXd z =
+        stabilization * yv - b2 * (dinv.asDiagonal() * (va * (dinv.asDiagonal() * (b1 * yv))));
+    if (extra > 0) z[pin] = pin_diagonal * yv[pin]; // M = L at the pinned node
+    yv = schur_lu.solve(z);
+  }
 
   int velocity_index(int row) const { return (row / (dim + 1)) * dim + row % (dim + 1); }
   bool is_pressure(int row) const { return row < n * (dim + 1) && row % (dim + 1) == dim; }
@@ -54,7 +75,7 @@ struct BlockSchurKrylov::Impl {
       for (int c = 0; c < dim; ++c) ru[i * dim + c] = src[i * nf + c];
       rp[i] = src[i * nf + dim];
     }
-    schur_amg.vmult(yp, rp);
+    schur_vmult(yp, rp);
     const Eigen::VectorXd b1y = b1 * ConstMap(yp.begin(), n);
     for (int k = 0; k < n * dim; ++k) ru[k] -= b1y[k];
     velocity_amg.vmult(yu, ru);
@@ -117,6 +138,16 @@ void BlockSchurKrylov::compute(const Eigen::SparseMatrix<double>& a) {
   Eigen::VectorXd dinv(n * dim);
   for (int k = 0; k < n * dim; ++k) dinv[k] = 1.0 / diag[k];
   const SparseMatrix simple = b2 * dinv.asDiagonal() * m.b1;
+  const bool commutator = m.settings.schur == SchurApproximation::least_squares_commutator;
+  if (commutator) { // M's factors (C without the pinned row: M = L there)
+    m.b2 = b2;
+    m.stabilization = schur;
+    m.va = va;
+    m.dinv = dinv;
+  } else {
+    m.b2 = m.stabilization = m.va = SparseMatrix();
+    m.dinv.resize(0);
+  }
   schur -= simple;
   if (m.settings.schur == SchurApproximation::viscous) {
     // the continuity rows are those of B2 with entries (surface, plane and pinned rows have none)
@@ -138,14 +169,22 @@ void BlockSchurKrylov::compute(const Eigen::SparseMatrix<double>& a) {
       return v != 0.0 && (r != pin || c == pin);
     });
     schur.coeffRef(pin, pin) = schur.diagonal().cwiseAbs().sum() / n;
+    m.pin_diagonal = schur.coeff(pin, pin);
   } else {
     schur.prune(0.0);
+  }
+  if (commutator) { // L = S~ of SIMPLE, factorized (a V-cycle on it is too weak for L M L)
+    m.schur_lu.compute(schur);
+    if (m.schur_lu.info() != Eigen::Success)
+      throw std::runtime_error("VMS flow: the LU of the least-squares commutator's pressure "
+                               "operator failed (" +
+                               std::to_string(n) + " pressure unknowns)");
   }
   // the old hierarchies (their smoothers point into the old matrices) go before the matrices do
   m.velocity_amg.clear();
   m.schur_amg.clear();
   copy_to_trilinos(va, m.velocity);
-  copy_to_trilinos(schur, m.schur);
+  if (!commutator) copy_to_trilinos(schur, m.schur);
   // ML smoothed aggregation for non-symmetric operators (elliptic = false: NSSA), ILU smoothing
   {
     dealii::TrilinosWrappers::PreconditionAMG::AdditionalData data;
@@ -156,7 +195,7 @@ void BlockSchurKrylov::compute(const Eigen::SparseMatrix<double>& a) {
     for (int k = 0; k < n * dim; ++k) data.constant_modes[k % dim][k] = true;
     m.velocity_amg.initialize(m.velocity, data);
   }
-  {
+  if (!commutator) {
     dealii::TrilinosWrappers::PreconditionAMG::AdditionalData data;
     data.elliptic = false;
     data.smoother_type = "ILU";

@@ -10,7 +10,8 @@
 // Iterative Solvers", 2nd ed. 2014, §9.2): with the exact Schur complement S = C - B2 A^-1 B1,
 // FGMRES with P converges in two iterations. A^-1 is one ML AMG V-cycle on the velocity block
 // (dim equations per node: the Laplacian/Oseen operator of every velocity component), S~^-1 one
-// V-cycle on an approximate Schur complement (SchurApproximation). The multiplier's residual
+// V-cycle on an approximate Schur complement or, for the least-squares commutator, two solves
+// with a sparse LU (SchurApproximation). The multiplier's residual
 // passes through unchanged; a box with it has S~ pinned at one pressure (S~ would otherwise hold
 // the constant in its null space). Every block is built from the assembled matrix alone.
 #include <memory>
@@ -29,7 +30,21 @@ namespace airgrain::meshfree {
 //                ~ I / mu (continuous: -div (-mu Lap)^-1 grad = I / mu on a periodic box) added to
 //                SIMPLE's, so that the long waves of a viscous-dominated A are weighted too; w
 //                fades where the mass term dominates D (small dt), where SIMPLE is right.
-enum class SchurApproximation { simple, viscous };
+//  least_squares_commutator: the scaled least-squares commutator (BFBt: Elman, Howle, Shadid,
+//                Shuttleworth & Tuminaro 2006, SIAM J. Sci. Comput. 27, 1651; Elman, Silvester &
+//                Wathen 2014, §9.2.3), which approximates B2 A^-1 B1 by
+//                (B2 D^-1 B1)(B2 D^-1 A D^-1 B1)^-1 (B2 D^-1 B1), exact when A commutes with the
+//                gradient. With the stabilization C (a form of the stabilized LSC of Elman et al.
+//                2007, SIAM J. Sci. Comput. 30, 290, chosen here: C unscaled in both factors)
+//                  S~^-1 = L^-1 M L^-1,  L = C - B2 D^-1 B1 (SIMPLE's S~),
+//                                        M = C - B2 D^-1 A D^-1 B1,
+//                which is SIMPLE's L^-1 when A = D (M = L) and carries C's surface-pressure rows,
+//                where S is C itself, exactly. It sees A's long waves without a mu or a rho.
+//                L is factorized (sparse LU): one V-cycle on L is too weak for the product L M L
+//                (measured: no convergence on the sphere array at 8 nodes per diameter), so the
+//                LU of L, one pressure per node, bounds the size. One application: two solves
+//                with L's LU and one product with A.
+enum class SchurApproximation { simple, viscous, least_squares_commutator };
 
 struct BlockSolverSettings {
   SchurApproximation schur = SchurApproximation::simple;

@@ -63,9 +63,12 @@ void declare_fine_coarse(dealii::ParameterHandler& prm) {
                     "node spacings of the mesh-free runs, as nodes per sphere diameter");
   prm.declare_entry("stencil order", "2", Integer(2, 4), "GMLS polynomial order");
   prm.declare_entry("linear solver", "direct", Selection(linear_solver_names(false)),
-                    "UMFPACK LU (fails from ~8e3 nodes at solid fraction 0.35-0.4, 10 nodes per "
-                    "diameter), or FGMRES with the block-triangular ML AMG preconditioner "
+                    "UMFPACK LU (its 32-bit indices run out from ~1e4 nodes at solid fraction "
+                    "0.35-0.4, 10 nodes per diameter: 'out of memory' whatever the machine has, "
+                    "docs/meshfree.md §6), or FGMRES with the block-triangular preconditioner "
                     "(docs/meshfree.md §5)");
+  prm.declare_entry("steady Schur approximation", "least squares commutator",
+                    Selection(steady_schur_names()), steady_schur_help());
   prm.leave_subsection();
 }
 
@@ -85,6 +88,7 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
   base.packing_seed = static_cast<unsigned>(prm.get_integer("packing seed"));
   base.order = static_cast<int>(prm.get_integer("stencil order"));
   base.solver = linear_solver_from_name(prm.get("linear solver"));
+  base.steady_schur = steady_schur_from_name(prm.get("steady Schur approximation"));
   const auto npd = number_list(prm.get("nodes per diameter"));
   prm.leave_subsection();
   // dimensionless as random_packing_flow: d = mu = 1, f = -dp/dx = 1, Stokes (rho = 1 enters the

@@ -1,6 +1,7 @@
 #pragma once
-// The "linear solver" entry of airgrain-meshfree's parameter files: one spelling of each
-// LinearSolver (meshfree/vms_flow.h) for every section that offers a choice of them.
+// The "linear solver" and "steady Schur approximation" entries of airgrain-meshfree's parameter
+// files: one spelling of each LinearSolver (meshfree/vms_flow.h) and of each steady
+// SchurApproximation (meshfree/block_preconditioner.h) for every section that offers them.
 #include <string>
 
 #include "meshfree/vms_flow.h"
@@ -15,5 +16,13 @@ std::string linear_solver_names(bool whole_system_preconditioners);
 // The LinearSolver a name of linear_solver_names(true) means (the pattern has checked the name;
 // anything else throws std::invalid_argument).
 LinearSolver linear_solver_from_name(const std::string& name);
+
+// The "steady Schur approximation" entry (the block solver on steady systems,
+// FlowSettings::steady_schur): "least squares commutator|viscous", and the approximation a name
+// means (anything else throws std::invalid_argument).
+std::string steady_schur_names();
+SchurApproximation steady_schur_from_name(const std::string& name);
+// the help text of that entry, shared by every section that offers it
+std::string steady_schur_help();
 
 } // namespace airgrain::meshfree

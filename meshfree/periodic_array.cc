@@ -61,6 +61,7 @@ struct ArrayDiscretization {
     flow.pressure_stabilization = c.pressure_stabilization;
     flow.near_surface_stabilization = c.near_surface_stabilization;
     flow.solver = c.solver;
+    flow.steady_schur = c.steady_schur;
   }
   double edge;
   CloudSettings<3> settings;
@@ -114,6 +115,7 @@ PeriodicArrayResult periodic_array_drag(const PeriodicArrayCase& c) {
   r.reynolds = reached.reynolds;
   r.picard_iterations = reached.picard_iterations;
   r.pseudo_steps = reached.pseudo_steps;
+  r.krylov_iterations = flow.krylov_iterations();
   const auto loads = grain_loads(flow, grains);
   const double v_air = std::pow(edge, 3) - 4.0 / 3.0 * M_PI * a * a * a; // per cell
   // The body force f on the air is a mean pressure gradient -<grad p> = f whose linear part the

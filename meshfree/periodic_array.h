@@ -44,6 +44,8 @@ struct PeriodicArrayCase {
   PressureStabilization pressure_stabilization = PressureStabilization::consistent;
   double near_surface_stabilization = 2; // FlowSettings::near_surface_stabilization
   LinearSolver solver = LinearSolver::direct;
+  SchurApproximation steady_schur =
+      SchurApproximation::least_squares_commutator; // FlowSettings::steady_schur
 };
 
 struct PeriodicArrayResult {
@@ -59,6 +61,7 @@ struct PeriodicArrayResult {
   double reynolds = 0;
   int pseudo_steps = 0;
   int picard_iterations = 0; // in all steady Navier-Stokes solves together
+  int krylov_iterations = 0; // block solver: FGMRES iterations of the last steady solve
   double wall_seconds = 0;
 };
 

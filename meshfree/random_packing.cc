@@ -78,6 +78,7 @@ RandomPackingResult random_packing_flow(const RandomPackingCase& c) {
   fs.wall_pressure_stencil_factor = c.wall_pressure_stencil_factor;
   fs.wall_pressure = WallPressure::extrapolation;
   fs.solver = c.solver;
+  fs.steady_schur = c.steady_schur;
   VmsFlow<3> flow(cloud, ops, fs);
   flow.grains = r.grains;
   const CloudInterpolator<3> sample(cloud, c.order);

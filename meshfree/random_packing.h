@@ -47,6 +47,8 @@ struct RandomPackingCase {
   double near_surface_stencil_factor = 0;
   double wall_pressure_stencil_factor = 1;
   LinearSolver solver = LinearSolver::direct;
+  SchurApproximation steady_schur =
+      SchurApproximation::least_squares_commutator; // FlowSettings::steady_schur
 };
 
 struct RandomPackingResult {

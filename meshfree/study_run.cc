@@ -54,6 +54,8 @@ void declare(dealii::ParameterHandler& prm) {
                     "or FGMRES with the block-triangular preconditioner (ML AMG on the velocity "
                     "block and on an approximate pressure Schur complement, "
                     "meshfree/block_preconditioner.h)");
+  prm.declare_entry("steady Schur approximation", "least squares commutator",
+                    dealii::Patterns::Selection(steady_schur_names()), steady_schur_help());
   prm.declare_entry("reynolds number", "0", Double(0, 10),
                     "0: Stokes only; > 0: also a steady Navier-Stokes run at each spacing and "
                     "order, Re = rho U d / mu about this value (rho from the Stokes U; the "
@@ -95,6 +97,7 @@ int run_study(const CommandLine& cl) {
                                     : PressureStabilization::laplacian_near_surfaces;
   base.near_surface_stabilization = prm.get_double("near-surface stabilization factor");
   base.solver = linear_solver_from_name(prm.get("linear solver"));
+  base.steady_schur = steady_schur_from_name(prm.get("steady Schur approximation"));
   const double reynolds = prm.get_double("reynolds number");
   const auto npd = number_list(prm.get("nodes per diameter"));
   const auto orders = number_list(prm.get("stencil orders"));

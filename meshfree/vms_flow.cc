@@ -402,8 +402,9 @@ std::unique_ptr<BlockSchurKrylov> VmsFlow<dim>::make_block_solver(double beta0) 
   // measured (docs/meshfree.md §5): SIMPLE's S~ is right where the mass term dominates A (the
   // time steps of the moving-grain scene: 12-20 FGMRES iterations) and fails on the steady
   // problem (the long waves: no convergence on the sphere array at 12 nodes per diameter), where
-  // the viscous correction converges (39 iterations at 8, 136 at 12 per diameter)
-  bs.schur = settings_.dt > 0 ? SchurApproximation::simple : SchurApproximation::viscous;
+  // the viscous correction converges (39, 94, 923 iterations at 8, 12, 16 per diameter) and the
+  // least-squares commutator, the default, stays bounded (17, 36, 42)
+  bs.schur = settings_.dt > 0 ? SchurApproximation::simple : settings_.steady_schur;
   // the zero-mean multiplier: the block preconditioner pins S~ at the first pore node
   int pin = -1;
   for (std::size_t i = 0; i < cloud_.size() && pin < 0 && mean_zero_; ++i)

@@ -104,6 +104,9 @@ struct FlowSettings {
   // iteration, plain Picard)
   int refactorization_interval = 1;
   LinearSolver solver = LinearSolver::direct;
+  // the block solver's Schur approximation for steady systems (dt = 0; time steps use SIMPLE,
+  // right where the mass term dominates): block_preconditioner.h, measured in docs/meshfree.md §5
+  SchurApproximation steady_schur = SchurApproximation::least_squares_commutator;
   WallPressure wall_pressure = WallPressure::normal_momentum;
   // polynomial order of the surface-pressure extrapolation (WallPressure::extrapolation); 0: the
   // stencil order m. In the dense bed of the chain scene order 2 gives the discrete unsteady

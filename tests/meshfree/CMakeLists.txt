@@ -4,6 +4,8 @@ airgrain_add_test(meshfree_drag_test validation SOURCES drag_test.cc LIBS airgra
 airgrain_add_test(meshfree_sphere_array_test validation SOURCES sphere_array_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_close_grains_test validation SOURCES close_grains_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_finite_re_test validation SOURCES finite_re_test.cc LIBS airgrain_meshfree)
+airgrain_add_test(meshfree_packing_refinement_test slow SOURCES packing_refinement_test.cc
+                  LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_moving_grains_test validation SOURCES moving_grains_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_dense_bed_test validation SOURCES dense_bed_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_small_step_test validation SOURCES small_step_test.cc LIBS airgrain_meshfree)

@@ -1,10 +1,12 @@
 // The block-preconditioned FGMRES solver of the mesh-free air (meshfree/block_preconditioner.h,
 // issue #7 item 2: sparse solves through Trilinos, AMG-preconditioned Krylov) against the direct
-// UMFPACK solve of the same systems: the steady sphere array (Stokes and Newton at Re 5), the
+// UMFPACK solve of the same systems: the steady sphere array (Stokes with both steady Schur
+// approximations, and Newton at Re 5), the commutator's bounded iterations at 16 per diameter, the
 // unsteady dense bed of the chain scene with the zero-mean pressure and its cloud check.
 // docs/meshfree.md §5 gives the iteration counts and the cost against the direct solve.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -53,12 +55,39 @@ TEST(BlockSolver, SteadyStokesOnTheSphereArrayGivesTheDirectSolution) {
   PeriodicArrayCase c = dense_array();
   const PeriodicArrayResult direct = periodic_array_drag(c);
   c.solver = LinearSolver::trilinos_block;
+  // the default steady Schur approximation (least-squares commutator), then SIMPLE + I/mu
   const PeriodicArrayResult block = periodic_array_drag(c);
+  c.steady_schur = SchurApproximation::viscous;
+  const PeriodicArrayResult viscous = periodic_array_drag(c);
   EXPECT_NEAR(block.drag_factor / direct.drag_factor, 1.0, same_solution);
   EXPECT_NEAR(block.force_balance_error, direct.force_balance_error, same_solution);
+  EXPECT_NEAR(viscous.drag_factor / direct.drag_factor, 1.0, same_solution);
   airgrain::testing::report_measured("meshfree block solver: Stokes K / direct K (c 0.343, 8/d)",
                                      block.drag_factor / direct.drag_factor, 1.0, same_solution,
                                      "UMFPACK on the same system");
+}
+
+TEST(BlockSolver, LeastSquaresCommutatorKeepsTheSteadyIterationsBoundedUnderRefinement) {
+  // 16 nodes per diameter (4584 nodes), where UMFPACK takes ~6 min: the two steady Schur
+  // approximations solve the same system to the same 1e-10 residual, so they give the same K;
+  // SIMPLE + I/mu under-weights the long waves the finer cloud resolves (measured: 39, 94, 923
+  // iterations at 8, 12, 16 per diameter), the commutator approximates B2 A^-1 B1 itself (17, 36,
+  // 42). The bound 100 leaves room for a different ML aggregation on another build and still
+  // fails if the commutator degrades to the viscous one's growth.
+  PeriodicArrayCase c = dense_array();
+  c.nodes_per_diameter = 16;
+  c.solver = LinearSolver::trilinos_block;
+  const PeriodicArrayResult commutator = periodic_array_drag(c);
+  c.steady_schur = SchurApproximation::viscous;
+  const PeriodicArrayResult viscous = periodic_array_drag(c);
+  EXPECT_NEAR(commutator.drag_factor / viscous.drag_factor, 1.0, same_solution);
+  EXPECT_GT(commutator.krylov_iterations, 0);
+  EXPECT_LE(commutator.krylov_iterations, 100);
+  EXPECT_LT(commutator.krylov_iterations, viscous.krylov_iterations);
+  std::printf("16 nodes per diameter, %zu nodes: FGMRES iterations %d (least-squares commutator) "
+              "against %d (SIMPLE + I/mu); %.1f s against %.1f s\n",
+              commutator.nodes, commutator.krylov_iterations, viscous.krylov_iterations,
+              commutator.wall_seconds, viscous.wall_seconds);
 }
 
 TEST(BlockSolver, NewtonAtReynoldsFiveOnTheSphereArrayGivesTheDirectSolution) {

@@ -13,8 +13,10 @@
 #include "meshfree/periodic_array.h"
 #include "meshfree/random_packing.h"
 #include "tests/measured.h"
+#include "tests/meshfree/closure_gradient.h"
 
 using namespace airgrain::meshfree;
+using airgrain::meshfree::test_closures::closure_gradient;
 
 namespace {
 PeriodicArrayResult array_at(double re) {
@@ -28,13 +30,6 @@ PeriodicArrayResult array_at(double re) {
   return periodic_array_drag(pc);
 }
 
-// -dp/dx of a coarse drag closure (coupled/air_forces.h) for a fixed bed of air fraction phi at
-// superficial velocity U: the air's momentum balance phi (-dp/dx) = n k w with w = U / phi
-double closure_gradient(airgrain::DragModel m, double rho, double mu, double phi, double d,
-                        double u) {
-  const double n = (1 - phi) / (M_PI / 6 * d * d * d);
-  return n * airgrain::air_forces::drag_k(m, rho, mu, phi, u / phi, d) * (u / phi) / phi;
-}
 double ergun_gradient(double rho, double mu, double phi, double d, double u) {
   return closure_gradient(airgrain::DragModel::ergun, rho, mu, phi, d, u);
 }

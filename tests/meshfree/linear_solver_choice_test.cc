@@ -1,7 +1,7 @@
 // The "linear solver" entry of airgrain-meshfree's parameter files
 // (meshfree/linear_solver_choice.h): every name a section allows maps to its own LinearSolver, the
 // large-cloud sections allow only the two that scale (LU, block FGMRES), and a name outside the
-// pattern is an error, not a default.
+// pattern is an error, not a default; the same for the "steady Schur approximation" entry.
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -56,4 +56,18 @@ TEST(LinearSolverChoice, AnUnknownNameIsAnErrorNamingTheAllowedOnes) {
     EXPECT_NE(what.find("umfpack"), std::string::npos) << what;
     EXPECT_NE(what.find("trilinos block"), std::string::npos) << what;
   }
+}
+
+TEST(SteadySchurChoice, EveryAllowedNameMapsToItsOwnApproximationAndOthersAreErrors) {
+  const auto names = names_of(steady_schur_names());
+  ASSERT_EQ(names.size(), 2u);
+  std::set<SchurApproximation> approximations;
+  for (const auto& name : names) approximations.insert(steady_schur_from_name(name));
+  EXPECT_EQ(approximations.size(), names.size());
+  EXPECT_EQ(steady_schur_from_name("least squares commutator"),
+            SchurApproximation::least_squares_commutator);
+  EXPECT_EQ(steady_schur_from_name("viscous"), SchurApproximation::viscous);
+  // SIMPLE alone is the time steps' choice, not offered for steady systems (no convergence on
+  // the sphere array at 12 nodes per diameter, docs/meshfree.md §5)
+  EXPECT_THROW(steady_schur_from_name("simple"), std::invalid_argument);
 }
