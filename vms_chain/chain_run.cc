@@ -630,27 +630,25 @@ int ChainRun::run_chain_3d() {
                    "normal force [N]", "tangential force [N]", "Hertz contact radius at F [m]",
                    "Hertz peak pressure at F [Pa]", "pairs in contact", "sticking", "slipping",
                    "tangential force / (mu normal force)", "prestress normal force [N]"});
-    for (unsigned k = 0; k < n_contacts; ++k) {
-      const Contact3dResult& c = air.contacts[k];
-      csv.row({double(k), 0.5 * (chain.bead_centre(k) + chain.bead_centre(k + 1)), c.contact_radius,
-               c.peak_pressure, c.normal_force, c.tangential_force,
-               pair.contact_radius_at_force(c.normal_force),
-               pair.peak_pressure_at_force(c.normal_force), double(c.n_active), double(c.n_stick),
+    // one row: a contact's FE result beside Hertz at its force (pair: bead-bead or bead-wall)
+    auto contact_row = [&](double index, double x, const Contact3dResult& c,
+                           const HertzContactPair& hertz, double prestress_force) {
+      csv.row({index, x, c.contact_radius, c.peak_pressure, c.normal_force, c.tangential_force,
+               hertz.contact_radius_at_force(c.normal_force),
+               hertz.peak_pressure_at_force(c.normal_force), double(c.n_active), double(c.n_stick),
                double(c.n_slip),
                mu > 0 ? std::abs(c.tangential_force) / (mu * c.normal_force) : 0.0,
-               pre.contacts[k].normal_force});
-    }
+               prestress_force});
+    };
+    for (unsigned k = 0; k < n_contacts; ++k)
+      contact_row(double(k), 0.5 * (chain.bead_centre(k) + chain.bead_centre(k + 1)),
+                  air.contacts[k], pair, pre.contacts[k].normal_force);
     // the walls: contact -1 at the -x end (on bead 0), N - 1 at the +x end, x = the wall plane
     for (unsigned w = 0; w < air.wall_contacts.size(); ++w) {
-      const Contact3dResult& c = air.wall_contacts[w];
       const double x = w == 0 ? chain.bead_centre(0) - (s.radius - 0.5 * s.overlap)
                               : chain.bead_centre(s.n_beads - 1) + (s.radius - 0.5 * s.overlap);
-      csv.row(
-          {w == 0 ? -1.0 : double(n_contacts), x, c.contact_radius, c.peak_pressure, c.normal_force,
-           c.tangential_force, wall_pair.contact_radius_at_force(c.normal_force),
-           wall_pair.peak_pressure_at_force(c.normal_force), double(c.n_active), double(c.n_stick),
-           double(c.n_slip), mu > 0 ? std::abs(c.tangential_force) / (mu * c.normal_force) : 0.0,
-           pre.wall_contacts[w].normal_force});
+      contact_row(w == 0 ? -1.0 : double(n_contacts), x, air.wall_contacts[w], wall_pair,
+                  pre.wall_contacts[w].normal_force);
     }
     const unsigned mid = (s.n_beads - 2) / 2;
     write_stress_pictures_3d(chain, int(s.n_beads), s.radius, air.contacts[mid].peak_pressure,
