@@ -222,6 +222,10 @@ TEST(RandomPacking, ResolvedStokesPressureDropApproachesTheLatticeBoltzmannFit) 
     pc.packing_seed = 1;
     pc.nodes_per_diameter = n;
     pc.solver = LinearSolver::trilinos_block;
+    // SIMPLE + I/mu converges up to 10 per diameter here and is 2.5-4x faster than the default
+    // least-squares commutator at 8-10 (docs/meshfree.md §5); the commutator's own packing run
+    // is the slow meshfree_packing_refinement_test
+    pc.steady_schur = SchurApproximation::viscous;
     const auto r = random_packing_flow(pc);
     ratio[k++] =
         r.pressure_gradient / closure_gradient(airgrain::DragModel::beetstra, 1, 1,
