@@ -134,6 +134,7 @@ struct Chain3dModel::Impl {
   MappingQ<3> mapping;
   DoFHandler<3> dof;
   std::vector<unsigned> dof_bead, dof_component;
+  std::vector<double> bead_pressure; // Delta p_k of Chain3dSettings::bead_air_force (else empty)
   unsigned component_of(types::global_dof_index d) const { return dof_component[d]; }
   std::map<types::global_dof_index, Point<3>> support;
   std::vector<ContactPair> pairs;
@@ -169,6 +170,11 @@ struct Chain3dModel::Impl {
                                   "beads of a frictionless straight chain are a mechanism)");
     if (s.air_pressure != 0 && s.friction == 0)
       throw std::invalid_argument("Chain3dModel: an air load needs friction > 0");
+    if (!s.bead_air_force.empty() && s.bead_air_force.size() != s.n_beads)
+      throw std::invalid_argument("Chain3dModel: bead_air_force needs one entry per bead");
+    for (const double f : s.bead_air_force)
+      if (!std::isfinite(f))
+        throw std::invalid_argument("Chain3dModel: bead_air_force must be finite");
     lambda_lame =
         s.youngs_modulus * s.poisson_ratio / ((1 + s.poisson_ratio) * (1 - 2 * s.poisson_ratio));
     mu_lame = s.youngs_modulus / (2 * (1 + s.poisson_ratio));
@@ -276,6 +282,7 @@ struct Chain3dModel::Impl {
       }
     }
     find_pairs();
+    if (!s.bead_air_force.empty()) set_bead_pressures();
     // the bead centres are vertices of the half_hyper_ball (on the symmetry plane)
     centre_dofs.assign(s.n_beads, {numbers::invalid_dof_index, numbers::invalid_dof_index});
     for (const auto& [d, p] : support) {
@@ -286,6 +293,28 @@ struct Chain3dModel::Impl {
       }
     }
     built = true;
+  }
+
+  // bead_pressure[k] = F_k / A_k, A_k = int -n_y dA over bead k's lower half (both halves of the
+  // model, on the discrete surface and with the quadrature of the load), so that the assembled
+  // load on bead k is F_k = Chain3dSettings::bead_air_force[k] exactly
+  void set_bead_pressures() {
+    std::vector<double> area(s.n_beads, 0.0);
+    const QGauss<2> fquad(s.degree + 1);
+    FEFaceValues<3> ffv(mapping, fe, fquad, update_normal_vectors | update_JxW_values);
+    for (const auto& cell : dof.active_cell_iterators()) {
+      if (n_ranks > 1 && cell->subdomain_id() != rank) continue;
+      for (const unsigned f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == surface_id &&
+            cell->face(f)->center()[1] < 0) {
+          ffv.reinit(cell, f);
+          for (unsigned q = 0; q < fquad.size(); ++q)
+            area[cell->material_id()] += -2 * ffv.normal_vector(q)[1] * ffv.JxW(q);
+        }
+    }
+    if (n_ranks > 1) Utilities::MPI::sum(area, comm, area);
+    bead_pressure.resize(s.n_beads);
+    for (unsigned k = 0; k < s.n_beads; ++k) bead_pressure[k] = s.bead_air_force[k] / area[k];
   }
 
   // Surface nodes near each contact and their mirror images on the neighbour.
@@ -484,18 +513,19 @@ struct Chain3dModel::Impl {
       }
       for (unsigned i = 0; i < n; ++i)
         for (unsigned j = i + 1; j < n; ++j) ke(i, j) = ke(j, i);
-      // The air load: pressure Delta p on the lower half (y < 0) of every bead surface,
-      // traction t = -Delta p n (net Delta p pi R^2 along +y per bead).
-      if (air_load && s.air_pressure != 0 && cell->at_boundary())
+      // The air load: pressure Delta p_k on the lower half (y < 0) of bead k's surface,
+      // traction t = -Delta p_k n (net Delta p_k pi R^2 along +y on bead k): Delta p, or the
+      // pressure of Chain3dSettings::bead_air_force (bead_pressure)
+      const double dp = bead_pressure.empty() ? s.air_pressure : bead_pressure[cell->material_id()];
+      if (air_load && dp != 0 && cell->at_boundary())
         for (const unsigned f : cell->face_indices())
           if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == surface_id &&
               cell->face(f)->center()[1] < 0) {
             ffv.reinit(cell, f);
             for (unsigned q = 0; q < fquad.size(); ++q) {
               for (unsigned i = 0; i < n; ++i)
-                fe_rhs(i) +=
-                    -s.air_pressure * (ffv[disp].value(i, q) * ffv.normal_vector(q)) * ffv.JxW(q);
-              air_y += -s.air_pressure * ffv.normal_vector(q)[1] * ffv.JxW(q);
+                fe_rhs(i) += -dp * (ffv[disp].value(i, q) * ffv.normal_vector(q)) * ffv.JxW(q);
+              air_y += -dp * ffv.normal_vector(q)[1] * ffv.JxW(q);
             }
           }
       cell->get_dof_indices(idx);

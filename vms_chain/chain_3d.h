@@ -78,6 +78,10 @@ struct Chain3dSettings {
   double cells_per_contact_radius = 4; // a_Hertz / h at the contact
   double zone_radius = 1.25;           // the uniform zone, in a_Hertz
   double air_pressure = 0;             // Delta p on the lower (y < 0) half of every bead [Pa]
+  // the air force along y on each bead [N] (whole bead; empty: air_pressure on every bead): bead
+  // k's lower half then carries the pressure whose net force on the discrete surface is exactly
+  // that force, the air flow's (Air load/model = cross flow); air_pressure stays the drive
+  std::vector<double> bead_air_force;
   EndSupport3d supports = EndSupport3d::clamped;
   double wall_friction = 0.6; // Coulomb mu_w of the wall contacts (walls only; 0: frictionless)
   double density = 2500;      // rho [kg/m^3]: the inertia of a chain sliding between the walls

@@ -540,10 +540,15 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
               text(chain3d.air_pressure) +
               " Pa: frictionless contacts and walls cannot carry it), or Air "
               "load/pressure difference = 0");
-    if (air_load != AirLoadModel::prescribed)
-      reject_parameter(
-          file, "Air load/model", air_load == AirLoadModel::flow ? "flow" : "cross flow",
-          "prescribed with Prestress/model = 3d (the 3D prestress has no flow hookup)");
+    if (air_load == AirLoadModel::flow)
+      reject_parameter(file, "Air load/model", "flow",
+                       "prescribed or cross flow with Prestress/model = 3d (the axisymmetric "
+                       "flow loads the chain along its axis, the 3D chain carries a load across "
+                       "it)");
+    if (air_load == AirLoadModel::cross_flow && cross_flow_load_in_time)
+      reject_parameter(file, "Air load/Cross flow/load in time", "history",
+                       "mean with Prestress/model = 3d (the 3D chain is static: it takes the "
+                       "flow's per-bead forces, steady or time-averaged)");
   }
 
   prm.enter_subsection("Study");

@@ -80,6 +80,8 @@ public:
 private:
   void write_manifest();
   int run_chain_study();
+  int solve_cross_flow(std::vector<Vec3>& forces, std::vector<double>& times,
+                       std::vector<std::vector<Vec3>>& history, int t_out);
   int run_accuracy_study();
   int run_chain_3d();
   int run_accuracy_study_3d();
@@ -131,6 +133,129 @@ void ChainRun::write_history(const ChainDynamicsResult& r, const std::string& st
     }
   }
   write_displacement_plot(r.time, r.displacement, r.chain_lifetime, dir_->file(stem + ".png"));
+}
+
+// The 3D air flow across the chain (paper Fig. 4 a), solved once, with its outputs and figures:
+// `forces` gets the per-bead forces (steady, or the mean of the time-dependent flow), `times` and
+// `history` the per-step forces of a time-dependent march (empty for a steady solve). Returns 0,
+// or the exit code of a flow that did not converge (its history and last state written).
+int ChainRun::solve_cross_flow(std::vector<Vec3>& forces, std::vector<double>& times,
+                               std::vector<std::vector<Vec3>>& history, int t_out) {
+  const int t_air = timers_.add("air cross flow", TimerTable::Kind::effect,
+                                "Taylor-Hood 3D Stokes/Navier-Stokes across the chain (CGAL mesh)");
+  CrossFlowSettings cs = p_.cross_flow;
+  cs.verbose = !cl_.quiet;
+  CrossFlow flow(cs);
+  CrossFlowResult fr;
+  {
+    auto sc = timers_.scope(t_air);
+    fr = flow.solve();
+  }
+  figure("cross_flow_converged", fr.converged ? 1 : 0);
+  figure("cross_flow_dofs", fr.n_dofs);
+  figure("cross_flow_cells", fr.n_cells);
+  figure("cross_flow_picard_iterations", fr.picard_iterations);
+  figure("cross_flow_linear_iterations", fr.linear_iterations);
+  figure("cross_flow_mesh_seconds", fr.mesh_seconds);
+  figure("cross_flow_wall_seconds", fr.wall_seconds);
+  if (!fr.converged) {
+    // the steps marched so far and the last state tell where it went wrong
+    write_cross_flow_history(fr, dir_->file(""));
+    if (!fr.history.empty()) flow.write_vtu(dir_->file("cross_flow.vtu"));
+    write_manifest();
+    std::cerr << "airgrain-chain: the air cross flow did not converge: " << fr.message << "\n";
+    return exit_numerical_instability;
+  }
+  const double r = p_.bead.radius, f_prescribed = p_.dynamics.pressure_difference * M_PI * r * r;
+  std::array<double, 3> total{0, 0, 0}, total_surface{0, 0, 0};
+  forces.assign(p_.dynamics.n_beads, Vec3{0, 0, 0});
+  {
+    auto sc = timers_.scope(t_out);
+    flow.write_vtu(dir_->file("cross_flow.vtu"));
+    write_cross_flow_pictures(flow, cs.geometry, dir_->file(""));
+    write_cross_flow_history(fr, dir_->file(""));
+    SeriesCsv csv(dir_->file("bead_air_force.csv"),
+                  {"bead", "x [m]", "F_x [N]", "F_y [N]", "F_z [N]", "F_y pressure part [N]",
+                   "F_y viscous part [N]", "prescribed dp pi R^2 [N]", "F_y / prescribed"});
+    for (int i = 0; i < p_.dynamics.n_beads; ++i) {
+      const CrossFlowForce& f = fr.bead_force[i];
+      forces[i] = {f.total[0], f.total[1], f.total[2]}; // chain frame: x along, y across
+      for (int c = 0; c < 3; ++c)
+        total[c] += f.total[c], total_surface[c] += f.pressure[c] + f.viscous[c];
+      csv.row({double(i + 1), cs.geometry.centres[i][0], f.total[0], f.total[1], f.total[2],
+               f.pressure[1], f.viscous[1], f_prescribed, f.total[1] / f_prescribed});
+    }
+  }
+  const int n = p_.dynamics.n_beads;
+  // the per-step history of the time-dependent flow (the load as the air builds up; the
+  // pseudo steps of a steady solve are not a history in time)
+  if (fr.pseudo_steps == 0)
+    for (const CrossFlowSample& h : fr.history) {
+      times.push_back(h.time);
+      std::vector<Vec3> f;
+      for (const auto& b : h.bead_force) f.push_back({b[0], b[1], b[2]});
+      history.push_back(std::move(f));
+    }
+  figure("cross_flow_total_force_y_N", total[1]);
+  figure("cross_flow_mean_bead_force_y_N", total[1] / n);
+  figure("cross_flow_first_bead_force_y_N", fr.bead_force.front().total[1]);
+  figure("cross_flow_middle_bead_force_y_N", fr.bead_force[n / 2].total[1]);
+  figure("cross_flow_total_force_x_N", total[0]);
+  figure("cross_flow_total_force_z_N", total[2]);
+  figure("cross_flow_surface_integral_total_y_N", total_surface[1]);
+  figure("prescribed_bead_force_N", f_prescribed);
+  figure("cross_flow_mean_bead_force_over_prescribed", total[1] / n / f_prescribed);
+  figure("cross_flow_wall_force_y_N", fr.wall_reaction[1]);
+  // y momentum balance of the channel: dp A = beads + walls + net momentum outflow (+ the air's
+  // rate of change of momentum, time-dependent: of the last step)
+  if (fr.history.empty()) {
+    figure("cross_flow_force_balance", (total[1] + fr.wall_reaction[1] + fr.convective_flux) /
+                                           (p_.dynamics.pressure_difference * fr.inlet_area));
+  } else {
+    const CrossFlowSample& last = fr.history.back();
+    figure("cross_flow_force_balance",
+           (last.bead_force_y + last.wall_force_y + last.convective_flux + last.inertia_y +
+            last.outlet_backflow_y + last.inlet_dynamic_y) /
+               (p_.dynamics.pressure_difference * fr.inlet_area));
+    figure("cross_flow_last_step_inlet_dynamic_y_N", last.inlet_dynamic_y);
+  }
+  if (fr.pseudo_steps > 0) {
+    // the steady state by pseudo-transient continuation
+    figure("cross_flow_pseudo_steps", fr.pseudo_steps);
+    figure("cross_flow_steady_residual", fr.steady_residual);
+    figure("cross_flow_last_pseudo_time_step_s", fr.history.back().time_step);
+    figure("cross_flow_last_step_inertia_y_N", fr.history.back().inertia_y);
+  } else if (!fr.history.empty()) {
+    const CrossFlowSample& last = fr.history.back();
+    figure("cross_flow_time_steps", fr.time_steps);
+    figure("cross_flow_averaged_steps", fr.averaged_steps);
+    figure("cross_flow_max_courant", fr.max_courant);
+    figure("cross_flow_end_time_s", last.time);
+    figure("cross_flow_last_step_bead_force_y_N", last.bead_force_y);
+    figure("cross_flow_last_step_inertia_y_N", last.inertia_y);
+    figure("cross_flow_last_step_outlet_backflow_y_N", last.outlet_backflow_y);
+  }
+  figure("cross_flow_rate_m3_per_s", fr.flow_rate);
+  figure("cross_flow_mean_velocity_m_per_s", fr.mean_outlet_velocity);
+  figure("cross_flow_max_speed_m_per_s", fr.max_velocity);
+  // Re = rho u sigma / mu with the largest speed (in the gaps between the beads and the walls)
+  const double re = cs.density * fr.max_velocity * p_.dynamics.diameter / cs.viscosity;
+  figure("cross_flow_reynolds_max_speed_sigma", re);
+  const double mach = fr.max_velocity / 343.0; // speed of sound in air at 20 C
+  figure("cross_flow_max_mach_number", mach);
+  if (mach > 0.3 || re > 1000)
+    std::cerr << "airgrain-chain: warning: the air cross flow reaches Mach " << num(mach)
+              << " and Re " << num(re)
+              << "; the steady laminar incompressible model is outside its range there\n";
+  if (!cl_.quiet)
+    std::cerr << "air cross flow: " << fr.n_cells << " tetrahedra, " << fr.n_dofs << " dofs, "
+              << fr.picard_iterations << " Picard iterations, " << fr.linear_iterations
+              << " FGMRES iterations, " << num(fr.wall_seconds) << " s (mesh "
+              << num(fr.mesh_seconds) << " s); max |u| " << num(fr.max_velocity) << " m/s, Re "
+              << num(re) << "; force per bead " << num(total[1] / n)
+              << " N across the chain = " << num(total[1] / n / f_prescribed)
+              << " x prescribed dp pi R^2\n";
+  return 0;
 }
 
 int ChainRun::run_chain_study() {
@@ -304,130 +429,17 @@ int ChainRun::run_chain_study() {
                 << " N along the chain (prescribed dp pi R^2 = " << num(f_prescribed) << " N)\n";
   }
 
-  // The 3D air flow across the chain (paper Fig. 4 a), solved once: its per-bead forces (steady, or
-  // the mean of the time-dependent flow, or its history) are the air load of the breakage stage.
+  // The 3D air flow across the chain: its per-bead forces (steady, or the mean of the
+  // time-dependent flow, or its history) are the air load of the breakage stage.
   std::vector<double> history_times;
   std::vector<std::vector<Vec3>> history_forces;
   if (p_.air_load == AirLoadModel::cross_flow) {
-    const int t_air =
-        timers_.add("air cross flow", TimerTable::Kind::effect,
-                    "Taylor-Hood 3D Stokes/Navier-Stokes across the chain (CGAL mesh)");
-    CrossFlowSettings cs = p_.cross_flow;
-    cs.verbose = !quiet;
-    CrossFlow flow(cs);
-    CrossFlowResult fr;
-    {
-      auto sc = timers_.scope(t_air);
-      fr = flow.solve();
-    }
-    figure("cross_flow_converged", fr.converged ? 1 : 0);
-    figure("cross_flow_dofs", fr.n_dofs);
-    figure("cross_flow_cells", fr.n_cells);
-    figure("cross_flow_picard_iterations", fr.picard_iterations);
-    figure("cross_flow_linear_iterations", fr.linear_iterations);
-    figure("cross_flow_mesh_seconds", fr.mesh_seconds);
-    figure("cross_flow_wall_seconds", fr.wall_seconds);
-    if (!fr.converged) {
-      // the steps marched so far and the last state tell where it went wrong
-      write_cross_flow_history(fr, dir_->file(""));
-      if (!fr.history.empty()) flow.write_vtu(dir_->file("cross_flow.vtu"));
-      write_manifest();
-      std::cerr << "airgrain-chain: the air cross flow did not converge: " << fr.message << "\n";
-      return exit_numerical_instability;
-    }
-    const double r = p_.bead.radius, f_prescribed = p_.dynamics.pressure_difference * M_PI * r * r;
-    std::array<double, 3> total{0, 0, 0}, total_surface{0, 0, 0};
-    d.air_forces.assign(p_.dynamics.n_beads, Vec3{0, 0, 0});
-    {
-      auto sc = timers_.scope(t_out);
-      flow.write_vtu(dir_->file("cross_flow.vtu"));
-      write_cross_flow_pictures(flow, cs.geometry, dir_->file(""));
-      write_cross_flow_history(fr, dir_->file(""));
-      SeriesCsv csv(dir_->file("bead_air_force.csv"),
-                    {"bead", "x [m]", "F_x [N]", "F_y [N]", "F_z [N]", "F_y pressure part [N]",
-                     "F_y viscous part [N]", "prescribed dp pi R^2 [N]", "F_y / prescribed"});
-      for (int i = 0; i < p_.dynamics.n_beads; ++i) {
-        const CrossFlowForce& f = fr.bead_force[i];
-        d.air_forces[i] = {f.total[0], f.total[1], f.total[2]}; // chain frame: x along, y across
-        for (int c = 0; c < 3; ++c)
-          total[c] += f.total[c], total_surface[c] += f.pressure[c] + f.viscous[c];
-        csv.row({double(i + 1), cs.geometry.centres[i][0], f.total[0], f.total[1], f.total[2],
-                 f.pressure[1], f.viscous[1], f_prescribed, f.total[1] / f_prescribed});
-      }
-    }
-    const int n = p_.dynamics.n_beads;
-    // the per-step history of the time-dependent flow (the load as the air builds up; the
-    // pseudo steps of a steady solve are not a history in time)
-    if (fr.pseudo_steps == 0)
-      for (const CrossFlowSample& h : fr.history) {
-        history_times.push_back(h.time);
-        std::vector<Vec3> f;
-        for (const auto& b : h.bead_force) f.push_back({b[0], b[1], b[2]});
-        history_forces.push_back(std::move(f));
-      }
+    if (const int code = solve_cross_flow(d.air_forces, history_times, history_forces, t_out))
+      return code;
     if (p_.cross_flow_load_in_time) {
       d.air_force_times = history_times;
       d.air_force_history = history_forces;
     }
-    figure("cross_flow_total_force_y_N", total[1]);
-    figure("cross_flow_mean_bead_force_y_N", total[1] / n);
-    figure("cross_flow_first_bead_force_y_N", fr.bead_force.front().total[1]);
-    figure("cross_flow_middle_bead_force_y_N", fr.bead_force[n / 2].total[1]);
-    figure("cross_flow_total_force_x_N", total[0]);
-    figure("cross_flow_total_force_z_N", total[2]);
-    figure("cross_flow_surface_integral_total_y_N", total_surface[1]);
-    figure("prescribed_bead_force_N", f_prescribed);
-    figure("cross_flow_mean_bead_force_over_prescribed", total[1] / n / f_prescribed);
-    figure("cross_flow_wall_force_y_N", fr.wall_reaction[1]);
-    // y momentum balance of the channel: dp A = beads + walls + net momentum outflow (+ the air's
-    // rate of change of momentum, time-dependent: of the last step)
-    if (fr.history.empty()) {
-      figure("cross_flow_force_balance", (total[1] + fr.wall_reaction[1] + fr.convective_flux) /
-                                             (p_.dynamics.pressure_difference * fr.inlet_area));
-    } else {
-      const CrossFlowSample& last = fr.history.back();
-      figure("cross_flow_force_balance",
-             (last.bead_force_y + last.wall_force_y + last.convective_flux + last.inertia_y +
-              last.outlet_backflow_y + last.inlet_dynamic_y) /
-                 (p_.dynamics.pressure_difference * fr.inlet_area));
-      figure("cross_flow_last_step_inlet_dynamic_y_N", last.inlet_dynamic_y);
-    }
-    if (fr.pseudo_steps > 0) {
-      // the steady state by pseudo-transient continuation
-      figure("cross_flow_pseudo_steps", fr.pseudo_steps);
-      figure("cross_flow_steady_residual", fr.steady_residual);
-      figure("cross_flow_last_pseudo_time_step_s", fr.history.back().time_step);
-      figure("cross_flow_last_step_inertia_y_N", fr.history.back().inertia_y);
-    } else if (!fr.history.empty()) {
-      const CrossFlowSample& last = fr.history.back();
-      figure("cross_flow_time_steps", fr.time_steps);
-      figure("cross_flow_averaged_steps", fr.averaged_steps);
-      figure("cross_flow_max_courant", fr.max_courant);
-      figure("cross_flow_end_time_s", last.time);
-      figure("cross_flow_last_step_bead_force_y_N", last.bead_force_y);
-      figure("cross_flow_last_step_inertia_y_N", last.inertia_y);
-      figure("cross_flow_last_step_outlet_backflow_y_N", last.outlet_backflow_y);
-    }
-    figure("cross_flow_rate_m3_per_s", fr.flow_rate);
-    figure("cross_flow_mean_velocity_m_per_s", fr.mean_outlet_velocity);
-    figure("cross_flow_max_speed_m_per_s", fr.max_velocity);
-    // Re = rho u sigma / mu with the largest speed (in the gaps between the beads and the walls)
-    const double re = cs.density * fr.max_velocity * p_.dynamics.diameter / cs.viscosity;
-    figure("cross_flow_reynolds_max_speed_sigma", re);
-    const double mach = fr.max_velocity / 343.0; // speed of sound in air at 20 C
-    figure("cross_flow_max_mach_number", mach);
-    if (mach > 0.3 || re > 1000)
-      std::cerr << "airgrain-chain: warning: the air cross flow reaches Mach " << num(mach)
-                << " and Re " << num(re)
-                << "; the steady laminar incompressible model is outside its range there\n";
-    if (!quiet)
-      std::cerr << "air cross flow: " << fr.n_cells << " tetrahedra, " << fr.n_dofs << " dofs, "
-                << fr.picard_iterations << " Picard iterations, " << fr.linear_iterations
-                << " FGMRES iterations, " << num(fr.wall_seconds) << " s (mesh "
-                << num(fr.mesh_seconds) << " s); max |u| " << num(fr.max_velocity) << " m/s, Re "
-                << num(re) << "; force per bead " << num(total[1] / n)
-                << " N across the chain = " << num(total[1] / n / f_prescribed)
-                << " x prescribed dp pi R^2\n";
   }
 
   // 3. Breakage of the floating chain: the FE-informed chain (contact modulus from the
@@ -582,7 +594,27 @@ int ChainRun::run_chain_3d() {
   const int t_fc = timers_.add("fine and coarse", TimerTable::Kind::effect,
                                "two beads in 3D: dF/d(delta) and T/delta_t");
   const int t_out = timers_.add("output", TimerTable::Kind::phase, "VTU, CSV and PNG");
-  const Chain3dSettings& s = p_.chain3d;
+  Chain3dSettings s = p_.chain3d;
+  // the air flow across the chain (Air load/model = cross flow) gives each bead its own load:
+  // the pressure on its lower half is the one whose net force, Delta p_k pi R^2, is the flow's
+  // force on it along y (its x and z parts, small and symmetric, are left out: the static chain
+  // carries the load across its axis)
+  if (p_.air_load == AirLoadModel::cross_flow) {
+    std::vector<Vec3> forces;
+    std::vector<double> times;
+    std::vector<std::vector<Vec3>> history;
+    if (const int code = solve_cross_flow(forces, times, history, t_out)) return code;
+    double lowest = forces.front()[1], highest = lowest;
+    s.bead_air_force.clear();
+    for (const Vec3& f : forces) {
+      s.bead_air_force.push_back(f[1]);
+      lowest = std::min(lowest, f[1]);
+      highest = std::max(highest, f[1]);
+    }
+    figure("3d_air_load_from_cross_flow", 1);
+    figure("3d_air_load_lowest_bead_force_N", lowest);
+    figure("3d_air_load_highest_bead_force_N", highest);
+  }
   const double mu = s.friction;
   const HertzContactPair pair =
       HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio);
@@ -702,6 +734,7 @@ int ChainRun::run_chain_3d() {
   two.supports = EndSupport3d::clamped;
   two.n_beads = 2;
   two.air_pressure = 0;
+  two.bead_air_force.clear();
   two.friction = 1e3;
   double k_n = 0, k_n_centres = 0, k_t = 0, a_two = 0, wall_two = 0;
   double k_r = 0, k_r_secant = 0, rolling_current = 0, rolling_linearity = 0, liftoff_theta = -1,

@@ -73,7 +73,14 @@ TEST(ChainParameters, CrossFlowScene) {
                InputError);
   EXPECT_THROW(parse({"Air load/Cross flow/far cell size=0.1"}), InputError);
   EXPECT_THROW(parse({"Air load/Cross flow/side walls=periodic"}), InputError);
-  EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=cross flow"}), InputError);
+  // the 3D chain takes the cross flow's per-bead forces, not the axial flow's nor a history
+  EXPECT_EQ(parse({"Prestress/model=3d", "Air load/model=cross flow"}).air_load,
+            AirLoadModel::cross_flow);
+  EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=flow"}), InputError);
+  EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=cross flow",
+                      "Air load/Cross flow/time scheme=bdf2",
+                      "Air load/Cross flow/load in time=history"}),
+               InputError);
   EXPECT_EQ(p.cross_flow.time_scheme, CrossFlowTimeScheme::steady);
 }
 

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +99,82 @@ TEST(ChainRun, ThreeDimensionalSceneBetweenWalls) {
       run(scene + " --output " + out.string() + "_x --set \"Prestress/3D/end supports=hinged\""),
       2);
   EXPECT_FALSE(fs::exists(out.string() + "_x/run.json"));
+  fs::remove_all(out);
+}
+
+namespace {
+// the rows of a CSV file after its header, as numbers
+std::vector<std::vector<double>> csv_rows(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+// a number of run.json's figures
+double json_figure(const fs::path& file, const std::string& key) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str(), quoted = "\"" + key + "\": ";
+  const auto at = s.find(quoted);
+  if (at == std::string::npos) throw std::runtime_error("no " + key + " in " + file.string());
+  return std::stod(s.substr(at + quoted.size()));
+}
+} // namespace
+
+// The 3D chain under the forces of the air flow across it (Air load/model = cross flow with
+// Prestress/model = 3d, docs/chain.md §8): the FE chain carries exactly the flow's per-bead
+// forces (bead_air_force.csv), and the middle bead of three is held by its two contacts (static
+// equilibrium); the axial flow and a load history are refused for the static 3D chain (exit 2).
+TEST(ChainRun, ThreeDimensionalSceneUnderTheCrossFlowForces) {
+  const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_cross_flow_test";
+  fs::remove_all(out);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_paper_11_beads.prm";
+  // the Stokes cross flow of cases/chain_cross_flow.prm (slip walls), three beads, h = a
+  const std::string flow =
+      " --set \"Air load/model=cross flow\" --set \"Air load/Cross flow/equations=stokes\""
+      " --set \"Air load/Cross flow/inlet length=2\" --set \"Air load/Cross flow/outlet length=2\""
+      " --set \"Air load/Cross flow/half width=1\" --set \"Air load/Cross flow/end gap=0.5\""
+      " --set \"Air load/Cross flow/side walls=slip\" --set \"Air load/Cross flow/end walls=slip\""
+      " --set \"Air load/Cross flow/neck radius=0.3\""
+      " --set \"Air load/Cross flow/bead cell size=0.3\""
+      " --set \"Air load/Cross flow/far cell size=1.5\"";
+  const std::string small =
+      " --set \"Chain/number of beads=3\" --set \"Prestress/3D/cells per contact radius=1\"";
+  ASSERT_EQ(run(scene + " --output " + out.string() + small + flow), 0);
+  const auto beads = csv_rows(out / "bead_air_force.csv");
+  const auto contacts = csv_rows(out / "contacts_3d.csv");
+  ASSERT_EQ(beads.size(), 3u);
+  ASSERT_EQ(contacts.size(), 2u);
+  double flow_total = 0;
+  for (const auto& b : beads) flow_total += b[3]; // F_y
+  // the assembled load is the flow's: each bead's pressure is set on the discrete surface
+  // (rounding only)
+  EXPECT_NEAR(json_figure(out / "run.json", "3d_air_force_N") / flow_total, 1.0, 1e-9);
+  // the flow loads the beads several times Delta p pi R^2 (slip walls: 2.8-3.7, docs/chain.md
+  // §7b), not the prescribed load
+  EXPECT_GT(flow_total / (3 * beads[0][7]), 2.0);
+  // the middle bead: its air force against the tangential forces of its contacts (column 5: on
+  // bead k+1, so contact 0 acts on bead 1 with T_0, contact 1 with -T_1); the active set stops
+  // at a force change of 1e-6 of the largest contact force, far below T
+  const double f_mid = beads[1][3], t0 = contacts[0][5], t1 = contacts[1][5];
+  EXPECT_NEAR((f_mid + t0 - t1) / f_mid, 0.0, 1e-4);
+  EXPECT_EQ(
+      run(scene + " --output " + out.string() + "_x" + small + " --set \"Air load/model=flow\""),
+      2);
+  EXPECT_EQ(run(scene + " --output " + out.string() + "_y" + small + flow +
+                " --set \"Air load/Cross flow/time scheme=bdf2\""
+                " --set \"Air load/Cross flow/load in time=history\""),
+            2);
+  EXPECT_FALSE(fs::exists(out.string() + "_x/run.json"));
+  EXPECT_FALSE(fs::exists(out.string() + "_y/run.json"));
   fs::remove_all(out);
 }
 
