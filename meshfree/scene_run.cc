@@ -440,6 +440,9 @@ int run_scene(const CommandLine& cl) {
   double below_floor_first = -1;
   const double floor_min_dt =
       bdf2_min_step_over_tau_floor * p.assembly.flow.tau_dt_floor; // 0: no floor
+  // this run's piece (a restart continues from its checkpoint): the rates below are its own
+  const long long steps_at_loop = assembly.air_steps();
+  const double time_at_loop = dem.time;
   const Stopwatch loop;
   while (dem.time - t0 < p.end_time * (1 - 1e-12)) {
     if (assembly.air_steps() >= max_steps) {
@@ -524,10 +527,13 @@ int run_scene(const CommandLine& cl) {
       boxes.write_png(dir.file("largest_chain_boxes.png"));
     }
   }
+  // wall per air step and the wall still needed to the end time, at this piece's rate
   const double stage_seconds = loop.seconds(), simulated = dem.time - t0;
-  const double per_air_step =
-      assembly.air_steps() > 0 ? stage_seconds / double(assembly.air_steps()) : 0;
-  const double to_end = simulated > 0 ? stage_seconds * p.end_time / simulated : 0;
+  const long long piece_steps = assembly.air_steps() - steps_at_loop;
+  const double piece_time = dem.time - time_at_loop;
+  const double per_air_step = piece_steps > 0 ? stage_seconds / double(piece_steps) : 0;
+  const double to_end =
+      piece_time > 0 ? stage_seconds * std::max(0.0, p.end_time - simulated) / piece_time : 0;
 
   JsonWriter j;
   j.begin_object();
@@ -550,6 +556,7 @@ int run_scene(const CommandLine& cl) {
   }
   j.value("dem_dt_s", ds.dt);
   j.value("air_steps", (long long)assembly.air_steps());
+  j.value("air_steps_this_run", piece_steps); // after a restart: this piece's, the rates' basis
   j.value("regenerations", (long long)assembly.air().regenerations());
   {
     // the cloud checks of this run's generations (moving_grains.h; a restart counts its own)
@@ -598,7 +605,7 @@ int run_scene(const CommandLine& cl) {
   write_file_atomically(dir.file("run.json"), j.str() + "\n");
   if (!cl.quiet) {
     std::printf("%s after %lld air steps (%.3g s simulated of %.3g s; %.3g s wall per air step, "
-                "about %.3g s of wall to reach the end time)\n",
+                "about %.3g s more wall to reach the end time)\n",
                 stop.c_str(), (long long)assembly.air_steps(), simulated, p.end_time, per_air_step,
                 to_end);
     for (int k = 0; k < 2; ++k) {

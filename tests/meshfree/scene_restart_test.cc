@@ -98,7 +98,12 @@ void expect_bit_identical_restart(const fs::path& tmp, const std::string& model)
   int p_differ = 0;
   for (std::size_t i = 0; i < pa.size(); ++i) p_differ += pa[i] != pb[i];
   EXPECT_EQ(p_differ, 0) << model << ": air pressures not bit-identical in " << air_file;
-  EXPECT_NE(read(tmp / "split/run.json").find("\"restarted_from\""), std::string::npos);
+  const std::string restarted = read(tmp / "split/run.json");
+  EXPECT_NE(restarted.find("\"restarted_from\""), std::string::npos);
+  // the wall per air step and the wall left to the end time are the restarted piece's rates:
+  // 2 of the 4 air steps are its own
+  EXPECT_NE(restarted.find("\"air_steps\": 4,"), std::string::npos);
+  EXPECT_NE(restarted.find("\"air_steps_this_run\": 2,"), std::string::npos);
 }
 
 } // namespace
