@@ -250,8 +250,9 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "frictionless straight chain; then the breakage stage). 3d: the N beads in 3D "
                     "with Coulomb friction (static friction mu_s) between neighbours, held at the "
                     "ends as 3D/end supports says, the air load Delta p on the lower half "
-                    "of every bead, and the fine-against-coarse stiffness of two beads (no "
-                    "breakage stage)");
+                    "of every bead (with Air load/model = cross flow: the pressure there whose "
+                    "net force is the flow's force on that bead), and the fine-against-coarse "
+                    "stiffness of two beads (no breakage stage)");
   prm.enter_subsection("3D");
   prm.declare_entry("end supports", "clamped", Patterns::Selection("clamped|walls"),
                     "clamped: the outer hemispheres of the two end beads held fixed; walls: two "
