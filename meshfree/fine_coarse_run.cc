@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -42,6 +43,26 @@ double closure_seconds_per_grain(DragModel m, double rho, double mu, double phi,
   return t[2];
 }
 
+struct SampleStatistics {
+  double mean = 0, std = 0, sem = 0, min = 0, max = 0;
+};
+
+// mean, sample standard deviation (n - 1; 0 for one value), standard error of the mean, range
+SampleStatistics sample_statistics(const std::vector<double>& v) {
+  SampleStatistics st;
+  const double n = double(v.size());
+  st.min = *std::min_element(v.begin(), v.end());
+  st.max = *std::max_element(v.begin(), v.end());
+  for (double x : v) st.mean += x / n;
+  if (v.size() > 1) {
+    double ss = 0;
+    for (double x : v) ss += (x - st.mean) * (x - st.mean);
+    st.std = std::sqrt(ss / (n - 1));
+    st.sem = st.std / std::sqrt(n);
+  }
+  return st;
+}
+
 } // namespace
 
 void declare_fine_coarse(dealii::ParameterHandler& prm) {
@@ -58,7 +79,11 @@ void declare_fine_coarse(dealii::ParameterHandler& prm) {
   prm.declare_entry("solid fraction", "0.3", Double(0.05, 0.45), "sphere volume fraction");
   prm.declare_entry("minimum gap", "0.1", Double(0, 0.5),
                     "smallest surface gap between spheres, fraction of the diameter");
-  prm.declare_entry("packing seed", "1", Integer(0), "seed of the sphere positions");
+  prm.declare_entry("packing seed", "1", List(Integer(0)),
+                    "seeds of the sphere positions: one packing per seed, each at every node "
+                    "spacing; with several, fine_coarse_seed_average.csv gives the mean, standard "
+                    "deviation and range over the packings (8 packings of 8 spheres at solid "
+                    "fraction 0.35 scatter by 12 % in -dp/dx, docs/meshfree.md §7)");
   prm.declare_entry("nodes per diameter", "4, 5, 6", List(Double(2, 20)),
                     "node spacings of the mesh-free runs, as nodes per sphere diameter");
   prm.declare_entry("stencil order", "2", Integer(2, 4), "GMLS polynomial order");
@@ -85,7 +110,8 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
   base.grains = static_cast<int>(prm.get_integer("grains"));
   base.solid_fraction = prm.get_double("solid fraction");
   base.min_gap = prm.get_double("minimum gap");
-  base.packing_seed = static_cast<unsigned>(prm.get_integer("packing seed"));
+  std::vector<unsigned> seeds;
+  for (double v : number_list(prm.get("packing seed"))) seeds.push_back(static_cast<unsigned>(v));
   base.order = static_cast<int>(prm.get_integer("stencil order"));
   base.solver = linear_solver_from_name(prm.get("linear solver"));
   base.steady_schur = steady_schur_from_name(prm.get("steady Schur approximation"));
@@ -94,79 +120,139 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
   // dimensionless as random_packing_flow: d = mu = 1, f = -dp/dx = 1, Stokes (rho = 1 enters the
   // closures' Reynolds number only, Re = U ~ 0.02)
   const double d = 1, mu = 1, rho = 1;
-  std::vector<std::string> grain_cols{"nodes_per_diameter", "grain", "x", "y", "z",
+  std::vector<std::string> grain_cols{"packing_seed", "nodes_per_diameter", "grain", "x", "y", "z",
                                       "drag_meshfree"};
-  std::vector<std::string> summary_cols{"nodes_per_diameter",   "nodes",
-                                        "solid_fraction",       "superficial_velocity",
-                                        "dp_dx_meshfree",       "mean_drag_meshfree",
-                                        "drag_spread_meshfree", "force_balance_error",
-                                        "wall_s_meshfree"};
+  std::vector<std::string> summary_cols{
+      "packing_seed",       "nodes_per_diameter",   "nodes",
+      "solid_fraction",     "superficial_velocity", "dp_dx_meshfree",
+      "mean_drag_meshfree", "drag_spread_meshfree", "force_balance_error",
+      "wall_s_meshfree"};
+  std::vector<std::string> average_cols{"nodes_per_diameter", "packings", "mean_nodes",
+                                        "mean_wall_s_meshfree"};
   for (const char* n : closure_names) {
     grain_cols.push_back(std::string("drag_") + n);
     summary_cols.push_back(std::string("dp_dx_") + n);
     summary_cols.push_back(std::string("wall_s_") + n);
+    for (const char* stat : {"mean", "std", "sem", "min", "max"})
+      average_cols.push_back(std::string("meshfree_over_") + n + "_" + stat);
   }
   SeriesCsv grains_csv(dir + "/fine_coarse.csv", grain_cols);
   SeriesCsv summary_csv(dir + "/fine_coarse_summary.csv", summary_cols);
   analysis::Plot plot("FINE AGAINST COARSE: DRAG PER GRAIN", "GRAIN", "DRAG / MEAN ERGUN DRAG");
   int colour = 0;
   double beetstra_over_ergun = 1;
-  for (double n : npd) {
-    RandomPackingCase c = base;
-    c.nodes_per_diameter = n;
-    const auto r = random_packing_flow(c);
-    const double phi = 1 - r.solid_fraction, w = r.superficial_velocity / phi;
-    const double n_grains = c.grains, v_cell = std::pow(r.edge, 3);
-    std::vector<double> drag_closure, dp_closure, wall_closure;
-    for (DragModel m : closures) {
-      // coarse model: F_d = k w on every grain (uniform air fraction); the air's momentum balance
-      // phi (-dp/dx) V_cell = N k w
-      const double k = air_forces::drag_k(m, rho, mu, phi, w, d);
-      drag_closure.push_back(k * w);
-      dp_closure.push_back(n_grains * k * w / (phi * v_cell));
-      wall_closure.push_back(closure_seconds_per_grain(m, rho, mu, phi, w, d, c.grains) * c.grains);
+  constexpr std::size_t n_closures = std::size(closures);
+  // ratio[closure][spacing][packing]: the mesh-free -dp/dx (= 1) over the closure's at the
+  // mesh-free U, i.e. 1 / dp_closure
+  std::vector<std::vector<std::vector<double>>> ratio(n_closures,
+                                                      std::vector<std::vector<double>>(npd.size()));
+  std::vector<double> nodes_sum(npd.size(), 0), wall_sum(npd.size(), 0);
+  for (std::size_t s = 0; s < seeds.size(); ++s)
+    for (std::size_t k = 0; k < npd.size(); ++k) {
+      const double n = npd[k];
+      RandomPackingCase c = base;
+      c.packing_seed = seeds[s];
+      c.nodes_per_diameter = n;
+      const auto r = random_packing_flow(c);
+      const double phi = 1 - r.solid_fraction, w = r.superficial_velocity / phi;
+      const double n_grains = c.grains, v_cell = std::pow(r.edge, 3);
+      std::vector<double> drag_closure, dp_closure, wall_closure;
+      for (DragModel m : closures) {
+        // coarse model: F_d = k w on every grain (uniform air fraction); the air's momentum
+        // balance phi (-dp/dx) V_cell = N k w
+        const double kd = air_forces::drag_k(m, rho, mu, phi, w, d);
+        drag_closure.push_back(kd * w);
+        dp_closure.push_back(n_grains * kd * w / (phi * v_cell));
+        wall_closure.push_back(closure_seconds_per_grain(m, rho, mu, phi, w, d, c.grains) *
+                               c.grains);
+      }
+      for (std::size_t i = 0; i < n_closures; ++i)
+        ratio[i][k].push_back(r.pressure_gradient / dp_closure[i]);
+      nodes_sum[k] += double(r.nodes);
+      wall_sum[k] += r.wall_seconds;
+      std::vector<double> gx, gy;
+      for (int g = 0; g < c.grains; ++g) {
+        std::vector<double> row{double(seeds[s]),
+                                n,
+                                double(g),
+                                r.grains[g].centre[0],
+                                r.grains[g].centre[1],
+                                r.grains[g].centre[2],
+                                r.drag[g]};
+        row.insert(row.end(), drag_closure.begin(), drag_closure.end());
+        grains_csv.row(row);
+        gx.push_back(g);
+        gy.push_back(r.drag[g] / drag_closure[1]);
+      }
+      std::vector<double> srow{double(seeds[s]),
+                               n,
+                               double(r.nodes),
+                               r.solid_fraction,
+                               r.superficial_velocity,
+                               r.pressure_gradient,
+                               r.mean_drag,
+                               r.drag_spread,
+                               r.force_balance_error,
+                               r.wall_seconds};
+      for (std::size_t i = 0; i < dp_closure.size(); ++i) {
+        srow.push_back(dp_closure[i]);
+        srow.push_back(wall_closure[i]);
+      }
+      summary_csv.row(srow);
+      // the per-grain picture shows the first packing
+      if (s == 0) {
+        beetstra_over_ergun = drag_closure[4] / drag_closure[1];
+        plot.add_points(gx, gy, "MESH-FREE " + std::to_string(static_cast<int>(n)) + "/D",
+                        colour++);
+      }
+      if (!quiet) {
+        std::printf("packing seed %u, %.0f nodes/diameter: %zu nodes, U = %.5f, mean drag %.4f "
+                    "(spread %.0f %%), momentum balance %.1f %%, %.1f s\n",
+                    seeds[s], n, r.nodes, r.superficial_velocity, r.mean_drag,
+                    100 * r.drag_spread / r.mean_drag, 100 * r.force_balance_error, r.wall_seconds);
+        for (std::size_t i = 0; i < dp_closure.size(); ++i)
+          std::printf("  %-10s drag %.4f, -dp/dx %.4f (mesh-free 1), %.2e s for all grains\n",
+                      closure_names[i], drag_closure[i], dp_closure[i], wall_closure[i]);
+      }
     }
-    beetstra_over_ergun = drag_closure[4] / drag_closure[1];
-    std::vector<double> gx, gy;
-    for (int g = 0; g < c.grains; ++g) {
-      std::vector<double> row{
-          n,        double(g), r.grains[g].centre[0], r.grains[g].centre[1], r.grains[g].centre[2],
-          r.drag[g]};
-      row.insert(row.end(), drag_closure.begin(), drag_closure.end());
-      grains_csv.row(row);
-      gx.push_back(g);
-      gy.push_back(r.drag[g] / drag_closure[1]);
-    }
-    std::vector<double> srow{n,
-                             double(r.nodes),
-                             r.solid_fraction,
-                             r.superficial_velocity,
-                             r.pressure_gradient,
-                             r.mean_drag,
-                             r.drag_spread,
-                             r.force_balance_error,
-                             r.wall_seconds};
-    for (std::size_t i = 0; i < dp_closure.size(); ++i) {
-      srow.push_back(dp_closure[i]);
-      srow.push_back(wall_closure[i]);
-    }
-    summary_csv.row(srow);
-    plot.add_points(gx, gy, "MESH-FREE " + std::to_string(static_cast<int>(n)) + "/D", colour++);
-    if (!quiet) {
-      std::printf("%.0f nodes/diameter: %zu nodes, U = %.5f, mean drag %.4f (spread %.0f %%), "
-                  "momentum balance %.1f %%, %.1f s\n",
-                  n, r.nodes, r.superficial_velocity, r.mean_drag,
-                  100 * r.drag_spread / r.mean_drag, 100 * r.force_balance_error, r.wall_seconds);
-      for (std::size_t i = 0; i < dp_closure.size(); ++i)
-        std::printf("  %-10s drag %.4f, -dp/dx %.4f (mesh-free 1), %.2e s for all grains\n",
-                    closure_names[i], drag_closure[i], dp_closure[i], wall_closure[i]);
-    }
-  }
   plot.add_line({0, base.grains - 1.0}, {1, 1}, "ERGUN (COARSE)", colour++);
   // the lattice-Boltzmann fit for random arrays, relative to Ergun (the same for every grain)
   plot.add_line({0, base.grains - 1.0}, {beetstra_over_ergun, beetstra_over_ergun},
                 "BEETSTRA (COARSE)", colour);
   plot.write_png(dir + "/fine_coarse_drag.png");
+
+  // the average over the packings at each spacing, and its picture: mesh-free over Beetstra's
+  // lattice-Boltzmann fit and over Ergun, one point per packing
+  SeriesCsv average_csv(dir + "/fine_coarse_seed_average.csv", average_cols);
+  analysis::Plot seeds_plot("MESH-FREE PRESSURE DROP OVER THE CLOSURES, " +
+                                std::to_string(seeds.size()) + " PACKINGS",
+                            "NODES PER DIAMETER", "-DP/DX MESH-FREE / CLOSURE");
+  std::vector<double> mean_beetstra, mean_ergun;
+  for (std::size_t k = 0; k < npd.size(); ++k) {
+    const double m = double(seeds.size());
+    std::vector<double> row{npd[k], m, nodes_sum[k] / m, wall_sum[k] / m};
+    for (std::size_t i = 0; i < n_closures; ++i) {
+      const auto st = sample_statistics(ratio[i][k]);
+      row.insert(row.end(), {st.mean, st.std, st.sem, st.min, st.max});
+      if (i == 4) mean_beetstra.push_back(st.mean);
+      if (i == 1) mean_ergun.push_back(st.mean);
+    }
+    average_csv.row(row);
+    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[4][k],
+                          k == 0 ? "PACKINGS / BEETSTRA" : "", 0);
+    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[1][k],
+                          k == 0 ? "PACKINGS / ERGUN" : "", 1);
+    if (!quiet && seeds.size() > 1)
+      std::printf("%.0f nodes/diameter, %zu packings: -dp/dx over Beetstra %.3f +- %.3f (std), "
+                  "over Ergun %.3f +- %.3f\n",
+                  npd[k], seeds.size(), sample_statistics(ratio[4][k]).mean,
+                  sample_statistics(ratio[4][k]).std, sample_statistics(ratio[1][k]).mean,
+                  sample_statistics(ratio[1][k]).std);
+  }
+  seeds_plot.add_line(npd, mean_beetstra, "MEAN / BEETSTRA", 0);
+  seeds_plot.add_line(npd, mean_ergun, "MEAN / ERGUN", 1);
+  seeds_plot.add_line({npd.front(), npd.back()}, {1, 1}, "CLOSURE = MESH-FREE", 2);
+  seeds_plot.write_png(dir + "/fine_coarse_seed_average.png");
 }
 
 } // namespace airgrain::meshfree

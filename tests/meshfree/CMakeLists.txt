@@ -26,3 +26,5 @@ add_dependencies(meshfree_scene_restart_test airgrain-meshfree)
 airgrain_add_test(meshfree_block_solver_test validation SOURCES block_solver_test.cc LIBS airgrain_meshfree)
 airgrain_add_test(meshfree_linear_solver_choice_test unit SOURCES linear_solver_choice_test.cc
                   LIBS airgrain_meshfree_app)
+airgrain_add_test(meshfree_fine_coarse_seeds_test validation SOURCES fine_coarse_seeds_test.cc
+                  LIBS airgrain_meshfree_app)
