@@ -7,7 +7,8 @@ add_library(airgrain_chain STATIC
   chain_parameters.cc
   chain_pictures.cc
   chain_run.cc
-  cross_flow.cc)
+  cross_flow.cc
+  sphere_traction.cc)
 # The CGAL Mesh_3 mesher of the cross-flow air in a library of its own, so that CGAL's compile
 # options (-frounding-math) stay on that one file.
 add_library(airgrain_chain_mesh STATIC cross_flow_mesh.cc)

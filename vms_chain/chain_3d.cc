@@ -35,6 +35,7 @@
 #include <stdexcept>
 
 #include "vms_chain/hertz.h"
+#include "vms_chain/sphere_traction.h"
 
 namespace airgrain::chain {
 
@@ -135,6 +136,9 @@ struct Chain3dModel::Impl {
   DoFHandler<3> dof;
   std::vector<unsigned> dof_bead, dof_component;
   std::vector<double> bead_pressure; // Delta p_k of Chain3dSettings::bead_air_force (else empty)
+  // Chain3dSettings::bead_air_traction at the surface quadrature points of this rank's bead
+  // faces, keyed by (active cell index, face), the uniform correction included (else empty)
+  std::map<std::pair<unsigned, unsigned>, std::vector<Tensor<1, 3>>> face_traction;
   unsigned component_of(types::global_dof_index d) const { return dof_component[d]; }
   std::map<types::global_dof_index, Point<3>> support;
   std::vector<ContactPair> pairs;
@@ -175,6 +179,17 @@ struct Chain3dModel::Impl {
     for (const double f : s.bead_air_force)
       if (!std::isfinite(f))
         throw std::invalid_argument("Chain3dModel: bead_air_force must be finite");
+    if (!s.bead_air_traction.empty()) {
+      if (!s.bead_air_force.empty())
+        throw std::invalid_argument("Chain3dModel: bead_air_traction or bead_air_force, not both");
+      if (s.bead_air_traction.size() != s.n_beads)
+        throw std::invalid_argument("Chain3dModel: bead_air_traction needs one entry per bead");
+      for (const auto& b : s.bead_air_traction) {
+        SphereTraction check(b.direction, b.traction, false); // throws for bad samples
+        if (!std::isfinite(b.force[0]) || !std::isfinite(b.force[1]))
+          throw std::invalid_argument("Chain3dModel: bead_air_traction's force must be finite");
+      }
+    }
     lambda_lame =
         s.youngs_modulus * s.poisson_ratio / ((1 + s.poisson_ratio) * (1 - 2 * s.poisson_ratio));
     mu_lame = s.youngs_modulus / (2 * (1 + s.poisson_ratio));
@@ -283,6 +298,7 @@ struct Chain3dModel::Impl {
     }
     find_pairs();
     if (!s.bead_air_force.empty()) set_bead_pressures();
+    if (!s.bead_air_traction.empty()) set_bead_tractions();
     // the bead centres are vertices of the half_hyper_ball (on the symmetry plane)
     centre_dofs.assign(s.n_beads, {numbers::invalid_dof_index, numbers::invalid_dof_index});
     for (const auto& [d, p] : support) {
@@ -315,6 +331,58 @@ struct Chain3dModel::Impl {
     if (n_ranks > 1) Utilities::MPI::sum(area, comm, area);
     bead_pressure.resize(s.n_beads);
     for (unsigned k = 0; k < s.n_beads; ++k) bead_pressure[k] = s.bead_air_force[k] / area[k];
+  }
+
+  // face_traction from Chain3dSettings::bead_air_traction (header): at each surface quadrature
+  // point of bead k the samples' inverse-distance interpolation in direction from the centre,
+  // mirrored through z = 0 (vms_chain/sphere_traction.h), then
+  //   t += (F_k - int t dA) / S_k on the whole bead (S_k its discrete surface area, both halves),
+  // so that the load's net force on the discrete surface is the flow's F_k (x, y) exactly.
+  void set_bead_tractions() {
+    const unsigned nb = s.n_beads;
+    std::vector<SphereTraction> field;
+    for (const auto& b : s.bead_air_traction) field.emplace_back(b.direction, b.traction, true);
+    const QGauss<2> fquad(s.degree + 1);
+    FEFaceValues<3> ffv(mapping, fe, fquad, update_quadrature_points | update_JxW_values);
+    std::vector<double> integral(3 * nb, 0.0); // x, y of int t dA, and S_k, per bead
+    face_traction.clear();
+    for (const auto& cell : dof.active_cell_iterators()) {
+      if (n_ranks > 1 && cell->subdomain_id() != rank) continue;
+      for (const unsigned f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == surface_id) {
+          ffv.reinit(cell, f);
+          const unsigned k = cell->material_id();
+          std::vector<Tensor<1, 3>> t(fquad.size());
+          for (unsigned q = 0; q < fquad.size(); ++q) {
+            const Point<3> x = ffv.quadrature_point(q);
+            const auto tq = field[k]({x[0] - centre(k), x[1], x[2]});
+            t[q] = Tensor<1, 3>({tq[0], tq[1], tq[2]});
+            // both halves of the model: x and y even in z
+            integral[3 * k] += 2 * t[q][0] * ffv.JxW(q);
+            integral[3 * k + 1] += 2 * t[q][1] * ffv.JxW(q);
+            integral[3 * k + 2] += 2 * ffv.JxW(q);
+          }
+          face_traction[{cell->active_cell_index(), f}] = std::move(t);
+        }
+    }
+    if (n_ranks > 1) Utilities::MPI::sum(integral, comm, integral);
+    std::vector<Tensor<1, 3>> shift(nb);
+    res.air_traction_correction.assign(nb, 0.0);
+    res.air_traction_integral.assign(nb, {0.0, 0.0});
+    for (unsigned k = 0; k < nb; ++k) {
+      const auto& f = s.bead_air_traction[k].force;
+      const double area = integral[3 * k + 2];
+      shift[k] =
+          Tensor<1, 3>({(f[0] - integral[3 * k]) / area, (f[1] - integral[3 * k + 1]) / area, 0});
+      res.air_traction_integral[k] = {integral[3 * k], integral[3 * k + 1]};
+      res.air_traction_correction[k] =
+          shift[k].norm() * area / std::max(std::hypot(f[0], f[1]), 1e-300);
+    }
+    for (const auto& cell : dof.active_cell_iterators())
+      for (const unsigned f : cell->face_indices())
+        if (const auto it = face_traction.find({cell->active_cell_index(), f});
+            it != face_traction.end())
+          for (Tensor<1, 3>& t : it->second) t += shift[cell->material_id()];
   }
 
   // Surface nodes near each contact and their mirror images on the neighbour.
@@ -517,7 +585,19 @@ struct Chain3dModel::Impl {
       // traction t = -Delta p_k n (net Delta p_k pi R^2 along +y on bead k): Delta p, or the
       // pressure of Chain3dSettings::bead_air_force (bead_pressure)
       const double dp = bead_pressure.empty() ? s.air_pressure : bead_pressure[cell->material_id()];
-      if (air_load && dp != 0 && cell->at_boundary())
+      // or the flow's traction over the whole bead (Chain3dSettings::bead_air_traction)
+      if (air_load && !face_traction.empty() && cell->at_boundary()) {
+        for (const unsigned f : cell->face_indices()) {
+          const auto it = face_traction.find({cell->active_cell_index(), f});
+          if (it == face_traction.end()) continue;
+          ffv.reinit(cell, f);
+          for (unsigned q = 0; q < fquad.size(); ++q) {
+            for (unsigned i = 0; i < n; ++i)
+              fe_rhs(i) += (ffv[disp].value(i, q) * it->second[q]) * ffv.JxW(q);
+            air_y += it->second[q][1] * ffv.JxW(q);
+          }
+        }
+      } else if (air_load && dp != 0 && cell->at_boundary())
         for (const unsigned f : cell->face_indices())
           if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == surface_id &&
               cell->face(f)->center()[1] < 0) {

@@ -82,6 +82,19 @@ struct Chain3dSettings {
   // k's lower half then carries the pressure whose net force on the discrete surface is exactly
   // that force, the air flow's (Air load/model = cross flow); air_pressure stays the drive
   std::vector<double> bead_air_force;
+  // The flow's traction over each whole bead (Prestress/3D/cross-flow load = traction; empty:
+  // the pressure of bead_air_force or air_pressure; not both with bead_air_force): samples, each
+  // a direction from the bead's centre (in the flow's mesh) and the traction of the air on the
+  // bead there [Pa], and the flow's net force on the bead along x and y [N] (z is 0 by the
+  // model's symmetry). The samples are mirrored through z = 0, interpolated to the model's
+  // surface quadrature points by inverse-distance weighting of the 6 nearest (Shepard 1968), and
+  // shifted by one uniform traction per bead so that its net force is the flow's (the flow's
+  // consistent reaction; Chain3dResult::air_traction_correction reports the shift's size).
+  struct BeadAirTraction {
+    std::vector<std::array<double, 3>> direction, traction;
+    std::array<double, 2> force{};
+  };
+  std::vector<BeadAirTraction> bead_air_traction;
   EndSupport3d supports = EndSupport3d::clamped;
   double wall_friction = 0.6; // Coulomb mu_w of the wall contacts (walls only; 0: frictionless)
   double density = 2500;      // rho [kg/m^3]: the inertia of a chain sliding between the walls
@@ -119,6 +132,13 @@ struct Chain3dResult {
   // bead (normal_force compressive, tangential_force along y); empty with clamped ends
   std::vector<Contact3dResult> wall_contacts;
   double air_force = 0; // the applied air load along y on the whole chain (both halves) [N]
+  // bead_air_traction: per bead, |uniform shift| x area / |flow force|, the part of the net force
+  // the interpolated traction misses (interpolation, and the surface integral against the
+  // consistent reaction); empty otherwise
+  std::vector<double> air_traction_correction;
+  // bead_air_traction: per bead, int t dA (x, y) of the interpolated traction over the model's
+  // surface (both halves), before the correction [N]
+  std::vector<std::array<double, 2>> air_traction_integral;
   // walls: false when the walls' friction cannot hold the chain (it slides, header);
   // unbalanced_force is the force that would hold it: the pin's reaction minus M a, so that
   // air_force + the wall tangential forces + unbalanced_force = 0

@@ -261,6 +261,13 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "Hertz force), with Signorini contact and the beads' static friction mu_s; "
                     "the walls hold the chain along y by friction alone, and run.json says "
                     "whether they do (3d_walls_hold). Chain/end supports is the breakage stage's");
+  prm.declare_entry("cross-flow load", "bead force", Patterns::Selection("bead force|traction"),
+                    "with Air load/model = cross flow, how the flow loads the 3D chain. bead "
+                    "force: each bead's lower half carries the uniform pressure whose net force "
+                    "is the flow's force on that bead along y. traction: the flow's traction "
+                    "(pressure and viscous stress) over the whole bead surface, interpolated from "
+                    "the flow mesh's bead faces and corrected by one uniform traction per bead so "
+                    "that the net force is the flow's along x and y (docs/chain.md Sec. 8)");
   prm.declare_entry("degree", "1", Patterns::Integer(1, 2), "FE_Q degree (and mapping degree)");
   prm.declare_entry("cells per contact radius", "2", Patterns::Double(1, 64),
                     "a_Hertz / h at the contacts (the refinement halves cells, so h snaps to a "
@@ -501,6 +508,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
       dynamics.friction == FrictionModel::none ? 0.0 : dynamics.velocity_weakening.mu_s;
   chain3d.air_pressure = dynamics.pressure_difference;
   chain3d.degree = unsigned(prm.get_integer("degree"));
+  cross_flow_traction_3d = prm.get("cross-flow load") == "traction";
   chain3d.cells_per_contact_radius = prm.get_double("cells per contact radius");
   chain3d.zone_radius = prm.get_double("zone radius");
   chain3d.supports =
@@ -546,6 +554,10 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
                        "prescribed or cross flow with Prestress/model = 3d (the axisymmetric "
                        "flow loads the chain along its axis, the 3D chain carries a load across "
                        "it)");
+    if (cross_flow_traction_3d && air_load != AirLoadModel::cross_flow)
+      reject_parameter(file, "Prestress/3D/cross-flow load", "traction",
+                       "bead force unless Air load/model = cross flow (the traction is the "
+                       "cross flow's)");
     if (air_load == AirLoadModel::cross_flow && cross_flow_load_in_time)
       reject_parameter(file, "Air load/Cross flow/load in time", "history",
                        "mean with Prestress/model = 3d (the 3D chain is static: it takes the "

@@ -40,6 +40,9 @@ struct ChainParameters {
   // time-dependent cross flow: the breakage stage sees the air force as it builds up (the
   // per-step history) instead of its mean over the averaging window
   bool cross_flow_load_in_time = false; // the 3D air flow across the chain (air_load = cross_flow)
+  // Prestress/model = 3d with the cross flow: the flow's traction over each whole bead (true) or
+  // the uniform pressure on its lower half with the flow's net force (Prestress/3D/cross-flow load)
+  bool cross_flow_traction_3d = false;
   ContactModulus contact_modulus = ContactModulus::galerkin;
   bool compare_with_hertz_chain = true;
   bool accept_unsafe_dt = false;

@@ -81,7 +81,8 @@ private:
   void write_manifest();
   int run_chain_study();
   int solve_cross_flow(std::vector<Vec3>& forces, std::vector<double>& times,
-                       std::vector<std::vector<Vec3>>& history, int t_out);
+                       std::vector<std::vector<Vec3>>& history, int t_out,
+                       std::vector<std::vector<BeadTractionSample>>* traction = nullptr);
   int run_accuracy_study();
   int run_chain_3d();
   int run_accuracy_study_3d();
@@ -140,7 +141,8 @@ void ChainRun::write_history(const ChainDynamicsResult& r, const std::string& st
 // `history` the per-step forces of a time-dependent march (empty for a steady solve). Returns 0,
 // or the exit code of a flow that did not converge (its history and last state written).
 int ChainRun::solve_cross_flow(std::vector<Vec3>& forces, std::vector<double>& times,
-                               std::vector<std::vector<Vec3>>& history, int t_out) {
+                               std::vector<std::vector<Vec3>>& history, int t_out,
+                               std::vector<std::vector<BeadTractionSample>>* traction) {
   const int t_air = timers_.add("air cross flow", TimerTable::Kind::effect,
                                 "Taylor-Hood 3D Stokes/Navier-Stokes across the chain (CGAL mesh)");
   CrossFlowSettings cs = p_.cross_flow;
@@ -187,6 +189,7 @@ int ChainRun::solve_cross_flow(std::vector<Vec3>& forces, std::vector<double>& t
     }
   }
   const int n = p_.dynamics.n_beads;
+  if (traction) *traction = fr.bead_traction;
   // the per-step history of the time-dependent flow (the load as the air builds up; the
   // pseudo steps of a steady solve are not a history in time)
   if (fr.pseudo_steps == 0)
@@ -595,23 +598,45 @@ int ChainRun::run_chain_3d() {
                                "two beads in 3D: dF/d(delta) and T/delta_t");
   const int t_out = timers_.add("output", TimerTable::Kind::phase, "VTU, CSV and PNG");
   Chain3dSettings s = p_.chain3d;
+  std::vector<std::vector<double>> traction_area; // the flow's sample areas (traction load)
   // the air flow across the chain (Air load/model = cross flow) gives each bead its own load:
   // the pressure on its lower half is the one whose net force, Delta p_k pi R^2, is the flow's
   // force on it along y (its x and z parts, small and symmetric, are left out: the static chain
   // carries the load across its axis)
+  // (cross-flow load = bead force), or its traction over the whole bead with the flow's net force
+  // along x and y (traction)
   if (p_.air_load == AirLoadModel::cross_flow) {
     std::vector<Vec3> forces;
     std::vector<double> times;
     std::vector<std::vector<Vec3>> history;
-    if (const int code = solve_cross_flow(forces, times, history, t_out)) return code;
+    std::vector<std::vector<BeadTractionSample>> traction;
+    traction_area.clear();
+    if (const int code = solve_cross_flow(forces, times, history, t_out,
+                                          p_.cross_flow_traction_3d ? &traction : nullptr))
+      return code;
     double lowest = forces.front()[1], highest = lowest;
     s.bead_air_force.clear();
-    for (const Vec3& f : forces) {
-      s.bead_air_force.push_back(f[1]);
+    s.bead_air_traction.clear();
+    for (unsigned k = 0; k < forces.size(); ++k) {
+      const Vec3& f = forces[k];
+      if (p_.cross_flow_traction_3d) {
+        Chain3dSettings::BeadAirTraction b;
+        const auto& c = p_.cross_flow.geometry.centres[k];
+        for (const BeadTractionSample& t : traction[k]) {
+          b.direction.push_back({t.position[0] - c[0], t.position[1] - c[1], t.position[2] - c[2]});
+          b.traction.push_back(t.traction);
+        }
+        traction_area.emplace_back();
+        for (const BeadTractionSample& t : traction[k]) traction_area.back().push_back(t.area);
+        b.force = {f[0], f[1]};
+        s.bead_air_traction.push_back(std::move(b));
+      } else
+        s.bead_air_force.push_back(f[1]);
       lowest = std::min(lowest, f[1]);
       highest = std::max(highest, f[1]);
     }
     figure("3d_air_load_from_cross_flow", 1);
+    figure("3d_air_load_is_traction", p_.cross_flow_traction_3d ? 1 : 0);
     figure("3d_air_load_lowest_bead_force_N", lowest);
     figure("3d_air_load_highest_bead_force_N", highest);
   }
@@ -682,6 +707,34 @@ int ChainRun::run_chain_3d() {
       contact_row(w == 0 ? -1.0 : double(n_contacts), x, air.wall_contacts[w], wall_pair,
                   pre.wall_contacts[w].normal_force);
     }
+    // every bead centre: displacement after the prestress and under the air load, rotation
+    {
+      SeriesCsv bc(dir_->file("beads_3d.csv"),
+                   {"bead", "x [m]", "prestress u_x [m]", "prestress u_y [m]", "u_x [m]", "u_y [m]",
+                    "rotation about z [rad]"});
+      for (unsigned k = 0; k < s.n_beads; ++k)
+        bc.row({double(k + 1), chain.bead_centre(k), pre.centre_displacement[k][0],
+                pre.centre_displacement[k][1], air.centre_displacement[k][0],
+                air.centre_displacement[k][1], air.centre_rotation[k]});
+    }
+    // the flow's traction on the 3D chain, per bead: the flow's force (consistent reaction), the
+    // surface integral of its traction samples, that of the interpolated traction on the chain
+    // before the uniform correction, and the correction
+    if (!air.air_traction_correction.empty()) {
+      SeriesCsv tc(dir_->file("air_traction_3d.csv"),
+                   {"bead", "x [m]", "flow F_x [N]", "flow F_y [N]",
+                    "flow surface integral F_y [N]", "interpolated integral F_y [N]",
+                    "traction samples", "uniform correction / |F|"});
+      for (unsigned k = 0; k < s.n_beads; ++k) {
+        const auto& b = s.bead_air_traction[k];
+        double surface_y = 0;
+        for (std::size_t i = 0; i < b.traction.size(); ++i)
+          surface_y += b.traction[i][1] * traction_area[k][i];
+        tc.row({double(k + 1), chain.bead_centre(k), b.force[0], b.force[1], surface_y,
+                air.air_traction_integral[k][1], double(b.direction.size()),
+                air.air_traction_correction[k]});
+      }
+    }
     const unsigned mid = (s.n_beads - 2) / 2;
     write_stress_pictures_3d(chain, int(s.n_beads), s.radius, air.contacts[mid].peak_pressure,
                              air.contacts[mid].contact_radius, int(mid), dir_->file(""));
@@ -715,6 +768,10 @@ int ChainRun::run_chain_3d() {
   figure("3d_air_load_max_tangential_over_mu_normal", worst_ratio);
   figure("3d_air_load_slipping_pairs", slipping);
   figure("3d_air_force_N", air.air_force);
+  if (!air.air_traction_correction.empty())
+    figure(
+        "3d_air_traction_largest_correction",
+        *std::max_element(air.air_traction_correction.begin(), air.air_traction_correction.end()));
   if (walls) {
     const Contact3dResult& w = pre.wall_contacts[0];
     figure("3d_wall_normal_force_N", w.normal_force);
@@ -735,6 +792,7 @@ int ChainRun::run_chain_3d() {
   two.n_beads = 2;
   two.air_pressure = 0;
   two.bead_air_force.clear();
+  two.bead_air_traction.clear();
   two.friction = 1e3;
   double k_n = 0, k_n_centres = 0, k_t = 0, a_two = 0, wall_two = 0;
   double k_r = 0, k_r_secant = 0, rolling_current = 0, rolling_linearity = 0, liftoff_theta = -1,

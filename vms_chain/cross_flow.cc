@@ -558,6 +558,7 @@ struct CrossFlow::Impl {
   void forces() {
     const unsigned nb = n_beads();
     result.bead_force.assign(nb, CrossFlowForce{});
+    result.bead_traction.assign(nb, {});
     result.wall_force = {0, 0, 0};
     result.wall_reaction = {0, 0, 0};
     if (dof_owner.empty()) find_dof_owners();
@@ -567,7 +568,7 @@ struct CrossFlow::Impl {
                    update_values | update_gradients | update_JxW_values | update_quadrature_points);
     FEFaceValues<3> ffv(mapping, fe, fquad,
                         update_values | update_gradients | update_JxW_values |
-                            update_normal_vectors);
+                            update_normal_vectors | update_quadrature_points);
     const unsigned nd = fe.n_dofs_per_cell();
     FullMatrix<double> k(nd, nd);
     Vector<double> f(nd), x(nd), r(nd);
@@ -654,6 +655,15 @@ struct CrossFlow::Impl {
           if (id == cross_flow_inlet) result.inlet_area += da;
           // force of the air on the solid: ∮ sigma n_b, n_b = -n
           const Tensor<1, 3> fp = pq[iq] * n * da, fvis = -2 * s.viscosity * (eq[iq] * n) * da;
+          if (id < n_beads()) {
+            BeadTractionSample t;
+            for (unsigned c = 0; c < 3; ++c) {
+              t.position[c] = ffv.quadrature_point(iq)[c];
+              t.traction[c] = (fp[c] + fvis[c]) / da;
+            }
+            t.area = da;
+            result.bead_traction[id].push_back(t);
+          }
           for (unsigned c = 0; c < 3; ++c) {
             if (id < n_beads()) {
               result.bead_force[id].pressure[c] += fp[c];
@@ -904,6 +914,7 @@ struct CrossFlow::Impl {
     const unsigned nb = n_beads();
     std::vector<CrossFlowForce> sum(nb);
     std::array<double, 3> wall_sum{0, 0, 0};
+    std::vector<std::vector<BeadTractionSample>> traction_sum;
     result.converged = false;
     for (unsigned n = 0; n < steps; ++n) {
       const bool first = n == 0;
@@ -940,6 +951,14 @@ struct CrossFlow::Impl {
             sum[b].viscous[c] += result.bead_force[b].viscous[c];
           }
         for (unsigned c = 0; c < 3; ++c) wall_sum[c] += result.wall_reaction[c];
+        // the traction samples: the same face quadrature points at every step
+        if (traction_sum.empty())
+          traction_sum = result.bead_traction;
+        else
+          for (unsigned b = 0; b < nb; ++b)
+            for (std::size_t i = 0; i < traction_sum[b].size(); ++i)
+              for (unsigned c = 0; c < 3; ++c)
+                traction_sum[b][i].traction[c] += result.bead_traction[b][i].traction[c];
       }
     }
     if (result.averaged_steps > 0) {
@@ -951,6 +970,10 @@ struct CrossFlow::Impl {
           result.bead_force[b].viscous[c] = sum[b].viscous[c] * inv;
         }
       for (unsigned c = 0; c < 3; ++c) result.wall_reaction[c] = wall_sum[c] * inv;
+      for (auto& bead : traction_sum)
+        for (auto& t : bead)
+          for (double& c : t.traction) c *= inv;
+      result.bead_traction = std::move(traction_sum);
     }
     result.converged = true;
   }

@@ -168,6 +168,15 @@ struct CrossFlowForce {
   std::array<double, 3> total{}, pressure{}, viscous{}; // [N]
 };
 
+// The air's traction on a bead at one face quadrature point of its surface mesh:
+// t = sigma n_b = -p n_b + 2 mu eps(u) n_b [Pa], n_b the bead's outward normal, at `position`
+// [m], carrying the face area `area` [m^2] of that point (JxW); the surface integral of t is
+// CrossFlowForce::pressure + viscous.
+struct BeadTractionSample {
+  std::array<double, 3> position{}, traction{};
+  double area = 0;
+};
+
 struct CrossFlowResult {
   bool converged = false;
   std::string message;
@@ -176,6 +185,9 @@ struct CrossFlowResult {
   double mesh_seconds = 0, wall_seconds = 0;
   double picard_change = 0; // last relative change of u
   std::vector<CrossFlowForce> bead_force;
+  // every bead's traction samples (the face quadrature points of its surface); bdf2: the mean
+  // over the averaging window, like bead_force
+  std::vector<std::vector<BeadTractionSample>> bead_traction;
   std::array<double, 3> wall_force{};                // surface integral over side + end walls [N]
   std::array<double, 3> wall_reaction{};             // consistent reaction on the walls [N]
   double max_velocity = 0, mean_outlet_velocity = 0; // [m/s]

@@ -1,6 +1,7 @@
 // The three-dimensional Galerkin chain with frictional contact (vms_chain/chain_3d.h) against
 // Hertz (normal contact), Mindlin (tangential stiffness at full stick) and Cattaneo-Mindlin
 // (partial slip), Johnson, Contact Mechanics (1985), Secs. 4.2 and 7.2.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -175,6 +176,65 @@ TEST(Chain3d, TinyOverlapAndThreeBeadForceBalance) {
   // The middle bead is free: its two contact forces balance to the solver tolerance (1e-10).
   report_measured("chain 3D: 3 beads, F_1 / F_0 - 1", f1 / f0 - 1, 0, 1e-6, "force balance");
   EXPECT_NEAR(f1 / f0, 1.0, 1e-6);
+}
+
+// The flow's traction load (Chain3dSettings::bead_air_traction) against the uniform pressure of
+// bead_air_force: samples of the traction -dp n on the lower half of each bead and 0 on the upper
+// half, on a Fibonacci sphere of 4000 directions, must load the chain as the pressure Delta p on
+// the lower half does; the net force is the given one exactly.
+TEST(Chain3d, FlowTractionLoadsTheChainAsThePressureItSamples) {
+  const double dp = 20;
+  Chain3dSettings s = two_beads(2e-4, 1);
+  s.n_beads = 3;
+  s.air_pressure = dp;
+  const double f_bead = dp * M_PI * s.radius * s.radius;
+  Chain3dSettings uniform = s, traction = s;
+  uniform.bead_air_force.assign(3, f_bead);
+  Chain3dSettings::BeadAirTraction b;
+  const int n_samples = 4000;
+  for (int i = 0; i < n_samples; ++i) {
+    // Fibonacci sphere: uniform directions
+    const double y = 1 - 2 * (i + 0.5) / n_samples, r = std::sqrt(1 - y * y);
+    const double phi = i * M_PI * (3 - std::sqrt(5.0));
+    const std::array<double, 3> n{r * std::cos(phi), y, r * std::sin(phi)};
+    b.direction.push_back({n[0] * s.radius, n[1] * s.radius, n[2] * s.radius});
+    b.traction.push_back(y < 0 ? std::array<double, 3>{-dp * n[0], -dp * n[1], -dp * n[2]}
+                               : std::array<double, 3>{0, 0, 0});
+  }
+  b.force = {0, f_bead};
+  traction.bead_air_traction.assign(3, b);
+  Chain3dModel m_uniform(uniform), m_traction(traction);
+  m_uniform.solve_normal();
+  m_traction.solve_normal();
+  const Chain3dResult ru = m_uniform.solve_shift(0), rt = m_traction.solve_shift(0);
+  ASSERT_TRUE(ru.converged);
+  ASSERT_TRUE(rt.converged);
+  // the net force is the given one: the uniform correction is set on the discrete surface
+  EXPECT_NEAR(rt.air_force / (3 * f_bead), 1.0, 1e-9);
+  ASSERT_EQ(rt.air_traction_correction.size(), 3u);
+  for (unsigned k = 0; k < 3; ++k) {
+    // the sampled traction integrated over the model's discrete surface: its Q1 faces lie inside
+    // the sphere, short of its area by up to 7 % at the coarse end beads of this mesh (Q2
+    // mapping: within 2 %, measured); the uniform correction gives that part back. The
+    // interpolation itself is tested in sphere_traction_test.
+    report_measured("chain 3D: half-pressure traction on the Q1 surface, F_y / (dp pi R^2) - 1",
+                    rt.air_traction_integral[k][1] / f_bead - 1, 0, 0.08,
+                    "exact surface integral; Q1 surface area");
+    EXPECT_NEAR(rt.air_traction_integral[k][1] / f_bead, 1.0, 0.08);
+    EXPECT_LT(rt.air_traction_correction[k], 0.08);
+  }
+  // the contacts: the same tangential forces to 1 % (the uniform correction spreads a few per cent
+  // of the load over the upper half; the contacts carry the net force on each bead)
+  for (unsigned k = 0; k < 2; ++k)
+    EXPECT_NEAR(rt.contacts[k].tangential_force / ru.contacts[k].tangential_force, 1.0, 0.01);
+  EXPECT_TRUE(ru.air_traction_correction.empty());
+  // both loads at once, or a bead without samples, are refused
+  Chain3dSettings both = traction;
+  both.bead_air_force.assign(3, f_bead);
+  EXPECT_THROW(Chain3dModel m(both), std::invalid_argument);
+  Chain3dSettings missing = traction;
+  missing.bead_air_traction.pop_back();
+  EXPECT_THROW(Chain3dModel m(missing), std::invalid_argument);
 }
 
 TEST(Chain3d, RefusesSettingsOutsideTheModel) {

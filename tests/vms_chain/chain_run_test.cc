@@ -166,6 +166,39 @@ TEST(ChainRun, ThreeDimensionalSceneUnderTheCrossFlowForces) {
   // at a force change of 1e-6 of the largest contact force, far below T
   const double f_mid = beads[1][3], t0 = contacts[0][5], t1 = contacts[1][5];
   EXPECT_NEAR((f_mid + t0 - t1) / f_mid, 0.0, 1e-4);
+  // the flow's traction over the whole bead instead (Prestress/3D/cross-flow load = traction)
+  const fs::path out_t = out.string() + "_t";
+  fs::remove_all(out_t);
+  ASSERT_EQ(run(scene + " --output " + out_t.string() + small + flow +
+                " --set \"Prestress/3D/cross-flow load=traction\""),
+            0);
+  const auto traction = csv_rows(out_t / "air_traction_3d.csv");
+  const auto contacts_t = csv_rows(out_t / "contacts_3d.csv");
+  ASSERT_EQ(traction.size(), 3u);
+  ASSERT_EQ(contacts_t.size(), 2u);
+  // the net force is the flow's (the uniform correction), as with the uniform pressure
+  EXPECT_NEAR(json_figure(out_t / "run.json", "3d_air_force_N") / flow_total, 1.0, 1e-9);
+  for (unsigned k = 0; k < 3; ++k) {
+    EXPECT_EQ(traction[k][3], beads[k][3]); // the same flow, the same force
+    // the interpolated traction over the chain's surface against the flow's own surface
+    // integral: the two meshes differ (Q1 faces inside the sphere; the flow's necks), measured
+    // within 3 % on the 11-bead case (docs/chain.md §8); 8 % at this coarse h = a
+    EXPECT_NEAR(traction[k][5] / traction[k][4], 1.0, 0.08) << "bead " << k;
+    // the correction: that, and the flow's surface integral short of its consistent reaction
+    // (5 %, 9 % at the end beads of the 11-bead case)
+    EXPECT_LT(traction[k][7], 0.15) << "bead " << k;
+  }
+  // the contacts carry each bead's net force: the distribution over the bead changes their
+  // tangential forces by 1e-4 on the 11-bead case; 1 % here
+  for (unsigned c = 0; c < 2; ++c)
+    EXPECT_NEAR(contacts_t[c][5] / contacts[c][5], 1.0, 0.01) << "contact " << c;
+  EXPECT_TRUE(fs::exists(out_t / "beads_3d.csv"));
+  fs::remove_all(out_t);
+  // the traction is the cross flow's: refused with a prescribed load
+  EXPECT_EQ(run(scene + " --output " + out.string() + "_z" + small +
+                " --set \"Prestress/3D/cross-flow load=traction\""),
+            2);
+  EXPECT_FALSE(fs::exists(out.string() + "_z/run.json"));
   EXPECT_EQ(
       run(scene + " --output " + out.string() + "_x" + small + " --set \"Air load/model=flow\""),
       2);
