@@ -115,6 +115,8 @@ struct ContactPair {
   // lambda, tau: the contact force on the b side (on the bead for either wall: lambda; tau on the
   // bead is -tau at the +x wall)
   double lambda = 0, tau = 0, slip_force = 0;
+  // the z components (Chain3dSettings::friction_cone; 0 otherwise and on the symmetry plane)
+  double tau_z = 0, slip_force_z = 0;
   bool wall() const { return !(has_a && has_b); }
   const Node& bead_node() const { return has_b ? b : a; }
 };
@@ -724,6 +726,11 @@ struct Chain3dModel::Impl {
     const auto mu_of = [&](const ContactPair& p) {
       return p.wall() ? s.wall_friction : s.friction;
     };
+    // the pair's z dofs are not held by the base constraints (u_z = 0 on the symmetry plane z = 0)
+    const auto z_free = [&](const ContactPair& p) {
+      return (!p.has_b || !base.is_constrained(p.b.d[2])) &&
+             (!p.has_a || !base.is_constrained(p.a.d[2]));
+    };
     if (!tangential)
       for (auto& p : pairs)
         p.state = p.g0 >= 0                            ? PairState::open
@@ -759,10 +766,11 @@ struct Chain3dModel::Impl {
         // Eq.: g = g0 + u_b,x - u_a,x = 0 on the active set
         add_pair_constraint(c, p, 0, -p.g0);
         if (mu_of(p) > 0 || !frictional) {
-          if (p.state == PairState::stick || !frictional) add_pair_constraint(c, p, 1, p.ref_y);
-          if ((!p.has_b || !base.is_constrained(p.b.d[2])) &&
-              (!p.has_a || !base.is_constrained(p.a.d[2])))
-            add_pair_constraint(c, p, 2, p.ref_z);
+          const bool tied = p.state == PairState::stick || !frictional;
+          if (tied) add_pair_constraint(c, p, 1, p.ref_y);
+          // z: tied in every active state (Mindlin's unidirectional approximation), or with
+          // the friction cone like y (a slipping pair carries its friction force along z)
+          if ((tied || !s.friction_cone) && z_free(p)) add_pair_constraint(c, p, 2, p.ref_z);
         }
       }
       if (pinned) {
@@ -801,6 +809,10 @@ struct Chain3dModel::Impl {
         if (p.state == PairState::slip && (tangential || p.wall())) {
           if (p.has_b) rhs(p.b.d[1]) += p.slip_force;
           if (p.has_a) rhs(p.a.d[1]) -= p.slip_force;
+          if (s.friction_cone && z_free(p)) {
+            if (p.has_b) rhs(p.b.d[2]) += p.slip_force_z;
+            if (p.has_a) rhs(p.a.d[2]) -= p.slip_force_z;
+          }
         }
       // the sliding chain's d'Alembert force -rho a
       if (accel != 0) rhs.add(-accel, unit_body_load(c));
@@ -826,6 +838,8 @@ struct Chain3dModel::Impl {
         };
         p.lambda = p.state == PairState::open ? 0.0 : force_on_b(0);
         p.tau = p.state == PairState::open ? 0.0 : force_on_b(1);
+        p.tau_z =
+            p.state == PairState::open || !s.friction_cone || !z_free(p) ? 0.0 : force_on_b(2);
         lmax = std::max(lmax, std::abs(p.lambda));
         dl = std::max(dl, std::abs(p.lambda - lambda_prev[i]));
         lambda_prev[i] = p.lambda;
@@ -847,7 +861,7 @@ struct Chain3dModel::Impl {
         const bool active = p.lambda - ck * gap > 0;
         const double mu = mu_of(p);
         PairState next = PairState::open;
-        double force = 0;
+        double force = 0, force_z = 0;
         if (active) {
           if (!(tangential || p.wall()))
             next = PairState::stick;
@@ -856,23 +870,44 @@ struct Chain3dModel::Impl {
             next = PairState::slip;
             force = (p.has_b ? -1.0 : 1.0) * slide * mu * std::max(0.0, p.lambda);
           } else {
-            // Tresca with bound b = mu lambda: stick if |tau - c s| <= b, else slip with
-            // tau = b sign(tau - c s) (opposing the relative slip s of b against a).
+            // Tresca with bound b = mu lambda: stick if |zeta| <= b, else slip with
+            // tau = b zeta / |zeta|, zeta = tau - c s (opposing the relative slip s of b against
+            // a): along y (Mindlin), or in the tangent plane (y, z) with the friction cone
             const double bound = mu * std::max(0.0, p.lambda);
-            const double slip = relative(p, 1) - p.ref_y;
-            const double zeta = p.tau - ck * slip;
-            if (mu > 0 && std::abs(zeta) <= bound)
+            const double zeta = p.tau - ck * (relative(p, 1) - p.ref_y);
+            const bool cone_z = s.friction_cone && z_free(p);
+            const double zeta_z = cone_z ? p.tau_z - ck * (relative(p, 2) - p.ref_z) : 0.0;
+            const double size = std::hypot(zeta, zeta_z);
+            // the cone's direction for a pair that slipped already: tau - w c s, w = 1/2, the
+            // same fixed point as zeta (tau parallel to -s). With w = 1 (zeta itself) the
+            // direction iteration converges slowly (38 active-set iterations, h = a/3) or
+            // oscillates (h = a/6, none in 300); w = 1/2 takes 10 and 12, w = 1/4 21 (the same
+            // solution to 5 digits; 2 beads at 0.7 delta*, the Cattaneo-Mindlin case)
+            constexpr double w = 0.5;
+            const double dy = p.tau - w * ck * (relative(p, 1) - p.ref_y);
+            const double dz = cone_z ? p.tau_z - w * ck * (relative(p, 2) - p.ref_z) : 0.0;
+            const double size_w = std::hypot(dy, dz);
+            if (mu > 0 && size <= bound)
               next = PairState::stick;
-            else {
+            else if (s.friction_cone && p.state == PairState::slip && size_w > 0) {
               next = PairState::slip;
-              force = std::copysign(bound, zeta);
-            }
+              force = bound * dy / size_w;
+              force_z = bound * dz / size_w;
+            } else if (size > 0) {
+              next = PairState::slip;
+              force = bound * zeta / size;
+              force_z = bound * zeta_z / size;
+            } else
+              next = PairState::slip; // mu = 0 and no tangential load: slip without force
           }
         }
         if (next != p.state) changed = true;
-        if (std::abs(force - p.slip_force) > 1e-7 * mu * (lmax + 1e-300)) changed = true;
+        if (std::hypot(force - p.slip_force, force_z - p.slip_force_z) >
+            1e-7 * mu * (lmax + 1e-300))
+          changed = true;
         p.state = next;
         p.slip_force = force;
+        p.slip_force_z = force_z;
       }
       // a slide that decelerates (the friction of the sliding state carries the load) is no slide
       const double slide_accel =
@@ -970,6 +1005,7 @@ struct Chain3dModel::Impl {
         // the nodes on the plane carry half their force already (half the nodal area)
         cr.normal_force += 2 * p.lambda;
         cr.tangential_force += 2 * sign_t * p.tau;
+        cr.lateral_friction += 2 * std::abs(p.tau_z);
         if (p.state != PairState::open) {
           ++cr.n_active;
           r_in = std::max(r_in, p.r);

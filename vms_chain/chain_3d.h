@@ -21,7 +21,9 @@
 // relative tangential displacement s (from the reference state) along y:
 //   stick: s = 0, |tau| <= mu lambda;  slip: tau = -mu lambda s/|s|,
 // while the z component of the pair is tied (Mindlin's unidirectional-traction approximation,
-// Johnson 1985 Sec. 7.2; mu = 0 leaves the pair free tangentially). lambda, tau are the nodal
+// Johnson 1985 Sec. 7.2; mu = 0 leaves the pair free tangentially), or (friction_cone) on the
+// tangential vector s = (s_y, s_z): stick |tau| <= mu lambda, slip tau = -mu lambda s/|s| in
+// the tangent plane (the isotropic Coulomb cone). lambda, tau are the nodal
 // contact forces (the consistent nodal reactions, pressure = force / lumped nodal area). Both are
 // solved by the primal-dual active set / semi-smooth Newton method for Signorini and Tresca
 // (Hintermueller, Ito & Kunisch 2002; Hueber, Stadler & Wohlmuth 2008) with the friction bound
@@ -68,12 +70,16 @@ namespace airgrain::chain {
 enum class EndSupport3d { clamped, walls };
 
 struct Chain3dSettings {
-  unsigned n_beads = 11;               // 2-64 clamped, 1-64 between walls
-  double radius = 165e-6;              // R [m]
-  double youngs_modulus = 63e9;        // E [Pa]
-  double poisson_ratio = 0.22;         // nu
-  double overlap = 66e-9;              // delta between neighbours [m]
-  double friction = 0.6;               // Coulomb mu (0: frictionless; needs n_beads = 2)
+  unsigned n_beads = 11;        // 2-64 clamped, 1-64 between walls
+  double radius = 165e-6;       // R [m]
+  double youngs_modulus = 63e9; // E [Pa]
+  double poisson_ratio = 0.22;  // nu
+  double overlap = 66e-9;       // delta between neighbours [m]
+  double friction = 0.6;        // Coulomb mu (0: frictionless; needs n_beads = 2)
+  // false: friction along y only, the pairs in contact tied along z (Mindlin's unidirectional
+  // approximation, Johnson 1985 §7.2); true: the isotropic Coulomb cone in the tangent plane
+  // (y, z), |tau| <= mu lambda, a slipping pair's friction force along -(its trial slip)
+  bool friction_cone = false;
   unsigned degree = 1;                 // FE_Q degree and mapping degree (1 or 2)
   double cells_per_contact_radius = 4; // a_Hertz / h at the contact
   double zone_radius = 1.25;           // the uniform zone, in a_Hertz
@@ -105,7 +111,10 @@ struct Chain3dSettings {
 struct Contact3dResult {
   double normal_force = 0;     // F_n [N], whole contact (both halves)
   double tangential_force = 0; // F_t along y [N], on bead k+1
-  double contact_radius = 0;   // a from the Hertz gap profile just outside the contact [m]
+  // sum over the pairs of |tau_z|, both halves (friction_cone; 0 otherwise) [N]: the friction
+  // across the load direction (its sum is 0 by symmetry)
+  double lateral_friction = 0;
+  double contact_radius = 0; // a from the Hertz gap profile just outside the contact [m]
   double contact_radius_nodes =
       0;                    // midway between the outermost node in contact and the nearest apart
   double peak_pressure = 0; // p0: nodal force / lumped area at the node on the axis [Pa]

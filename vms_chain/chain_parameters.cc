@@ -268,6 +268,12 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "(pressure and viscous stress) over the whole bead surface, interpolated from "
                     "the flow mesh's bead faces and corrected by one uniform traction per bead so "
                     "that the net force is the flow's along x and y (docs/chain.md Sec. 8)");
+  prm.declare_entry("friction", "along y", Patterns::Selection("along y|isotropic cone"),
+                    "along y: Coulomb friction on the tangential displacement along y (the air "
+                    "load's direction), every pair in contact tied along z (Mindlin's "
+                    "unidirectional-traction approximation, Johnson 1985 Sec. 7.2); isotropic "
+                    "cone: |tau| <= mu lambda on the tangential vector (y, z), a slipping pair's "
+                    "friction against its slip in the tangent plane (docs/chain.md Sec. 8)");
   prm.declare_entry("degree", "1", Patterns::Integer(1, 2), "FE_Q degree (and mapping degree)");
   prm.declare_entry("cells per contact radius", "2", Patterns::Double(1, 64),
                     "a_Hertz / h at the contacts (the refinement halves cells, so h snaps to a "
@@ -508,6 +514,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
       dynamics.friction == FrictionModel::none ? 0.0 : dynamics.velocity_weakening.mu_s;
   chain3d.air_pressure = dynamics.pressure_difference;
   chain3d.degree = unsigned(prm.get_integer("degree"));
+  chain3d.friction_cone = prm.get("friction") == "isotropic cone";
   cross_flow_traction_3d = prm.get("cross-flow load") == "traction";
   chain3d.cells_per_contact_radius = prm.get_double("cells per contact radius");
   chain3d.zone_radius = prm.get_double("zone radius");

@@ -153,6 +153,44 @@ TEST(Chain3d, PartialSlipFollowsCattaneoMindlinAndGrossSlipAtMuF) {
   EXPECT_LT(t0.tangential / f0, 1e-9);
 }
 
+// The isotropic friction cone (friction_cone) against Mindlin's unidirectional approximation
+// (friction along y, pairs tied along z) on the Cattaneo-Mindlin problem: at 0.7 delta* both
+// follow Cattaneo-Mindlin, the cone's slipping pairs carry friction across the load too, and at
+// gross slip both carry T = mu F.
+TEST(Chain3d, FrictionConeAgreesWithTheUnidirectionalModel) {
+  double t_fe[2] = {0, 0}, lateral[2] = {0, 0}, gross[2] = {0, 0};
+  unsigned iterations[2] = {0, 0};
+  for (const bool cone : {false, true}) {
+    Chain3dSettings s = two_beads(2e-4, 2, 1, 0.6); // h = a/3
+    s.friction_cone = cone;
+    Chain3dModel m(s);
+    const Chain3dResult& r0 = m.solve_normal();
+    const double f = r0.contacts[0].normal_force, a = r0.contacts[0].contact_radius;
+    const double km = mindlin_tangential_stiffness(a, s.youngs_modulus, s.poisson_ratio);
+    const double delta_star = 3 * s.friction * f / (2 * km);
+    const Shifted t = shifted(m, 0.7 * delta_star);
+    t_fe[cone] = t.tangential / (s.friction * t.force);
+    lateral[cone] = m.result().contacts[0].lateral_friction / (s.friction * t.force);
+    iterations[cone] = m.result().active_set_iterations;
+    const Shifted g = shifted(m, 1.5 * delta_star);
+    gross[cone] = g.tangential / (s.friction * g.force);
+  }
+  std::printf("0.7 delta*: T/(mu F) along y %.4f, cone %.4f (lateral sum |tau_z| %.4f mu F, %u and "
+              "%u active-set iterations); gross slip %.5f, %.5f\n",
+              t_fe[0], t_fe[1], lateral[1], iterations[0], iterations[1], gross[0], gross[1]);
+  // the two friction models differ only in the slipping annulus, whose slip is nearly along the
+  // load: they must agree better with each other than either does with the half-space theory
+  // (0.06 mu F above); 0.02 mu F
+  report_measured("chain 3D: friction cone against along-y, |T_cone - T_y| / (mu F) at 0.7 delta*",
+                  std::abs(t_fe[1] - t_fe[0]), 0, 0.02, "Mindlin's approximation (Johnson §7.2)");
+  EXPECT_NEAR(t_fe[1], t_fe[0], 0.02);
+  EXPECT_EQ(lateral[0], 0.0);
+  EXPECT_GT(lateral[1], 0.0); // the cone's slipping pairs carry friction along z
+  // gross slip: every pair slips along the load, T = mu F
+  EXPECT_NEAR(gross[1], 1.0, 1e-3);
+  EXPECT_NEAR(gross[0], 1.0, 1e-4);
+}
+
 // Hard cases: a tiny overlap (2e-6 sigma, a/R = 1.4e-3: three more refinement levels) still meets
 // Hertz; three beads carry the same force at both contacts (the middle bead's force balance).
 TEST(Chain3d, TinyOverlapAndThreeBeadForceBalance) {

@@ -105,6 +105,28 @@ TEST(Chain3dWalls, FrictionAtTheWallsDuringTheNormalLoad) {
   EXPECT_GT(f1.n_stick, 0u);
   // the radial tractions sum to nothing along y
   EXPECT_LT(std::abs(f1.tangential_force), 1e-6 * f1.normal_force);
+  // The isotropic friction cone lets the rim slip radially in z too (along y only, z is tied in
+  // every pair in contact, a constraint the cone removes): the contact is no stiffer than with
+  // friction along y, still at least Hertz, with a sticking core inside a slipping rim and
+  // friction across y (measured +4.01 % against +4.55 %, stick radius 0.68 a against 1.02 a).
+  Chain3dSettings sc = between_walls(1, 2, 0.6);
+  sc.friction_cone = true;
+  Chain3dModel cone_walls(sc);
+  const Chain3dResult& rc = cone_walls.solve_normal();
+  ASSERT_TRUE(rc.converged);
+  const Contact3dResult& fc = rc.wall_contacts.at(0);
+  const double ratio_cone = fc.normal_force / f0.normal_force - 1;
+  std::printf("cone: F %+.4f, stick %u slip %u, stick radius / a %.3f, lateral friction / F %.3f\n",
+              ratio_cone, fc.n_stick, fc.n_slip, fc.stick_radius / fc.contact_radius,
+              fc.lateral_friction / fc.normal_force);
+  report_measured("chain 3D walls, friction cone: F(mu_w = 0.6) / F(mu_w = 0) - 1", ratio_cone,
+                  no_slip, 0.015, "between Hertz (0) and the no-slip stiffening (Mossakovskii)");
+  EXPECT_GE(ratio_cone, -1e-6);
+  EXPECT_LE(ratio_cone, ratio + 1e-6);
+  EXPECT_GT(fc.n_stick, 0u);
+  EXPECT_GT(fc.n_slip, 0u);
+  EXPECT_LT(fc.stick_radius, fc.contact_radius);
+  EXPECT_GT(fc.lateral_friction, 0.0);
 }
 
 // Three beads between rough walls under Delta p = 2e4 Pa on the lower half of every bead: the

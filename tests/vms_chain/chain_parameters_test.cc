@@ -77,10 +77,10 @@ TEST(ChainParameters, CrossFlowScene) {
   EXPECT_EQ(parse({"Prestress/model=3d", "Air load/model=cross flow"}).air_load,
             AirLoadModel::cross_flow);
   EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=flow"}), InputError);
-  EXPECT_THROW(parse({"Prestress/model=3d", "Air load/model=cross flow",
-                      "Air load/Cross flow/time scheme=bdf2",
-                      "Air load/Cross flow/load in time=history"}),
-               InputError);
+  EXPECT_THROW(
+      parse({"Prestress/model=3d", "Air load/model=cross flow",
+             "Air load/Cross flow/time scheme=bdf2", "Air load/Cross flow/load in time=history"}),
+      InputError);
   EXPECT_EQ(p.cross_flow.time_scheme, CrossFlowTimeScheme::steady);
 }
 
@@ -188,6 +188,17 @@ TEST(ChainParameters, ThreeDimensionalScene) {
   EXPECT_THROW(parse({"Prestress/3D/study resolutions=3:2"}), InputError);
   EXPECT_THROW(parse({"Prestress/3D/study resolutions=1-2"}), InputError);
   EXPECT_THROW(parse({"Prestress/3D/degree=3"}), InputError);
+  // the friction model and the cross flow's load on the 3D chain
+  EXPECT_FALSE(p.chain3d.friction_cone);
+  EXPECT_TRUE(
+      parse({"Prestress/model=3d", "Prestress/3D/friction=isotropic cone"}).chain3d.friction_cone);
+  EXPECT_THROW(parse({"Prestress/3D/friction=cone"}), InputError);
+  EXPECT_FALSE(p.cross_flow_traction_3d);
+  EXPECT_TRUE(parse({"Prestress/model=3d", "Air load/model=cross flow",
+                     "Prestress/3D/cross-flow load=traction"})
+                  .cross_flow_traction_3d);
+  // the traction is the cross flow's: refused with the prescribed load
+  EXPECT_THROW(parse({"Prestress/model=3d", "Prestress/3D/cross-flow load=traction"}), InputError);
 }
 
 } // namespace
