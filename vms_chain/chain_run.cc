@@ -600,11 +600,10 @@ int ChainRun::run_chain_3d() {
   Chain3dSettings s = p_.chain3d;
   std::vector<std::vector<double>> traction_area; // the flow's sample areas (traction load)
   // the air flow across the chain (Air load/model = cross flow) gives each bead its own load:
-  // the pressure on its lower half is the one whose net force, Delta p_k pi R^2, is the flow's
-  // force on it along y (its x and z parts, small and symmetric, are left out: the static chain
-  // carries the load across its axis)
-  // (cross-flow load = bead force), or its traction over the whole bead with the flow's net force
-  // along x and y (traction)
+  // with Prestress/3D/cross-flow load = bead force, the pressure on its lower half whose net
+  // force, Delta p_k pi R^2, is the flow's force on it along y (its x and z parts are left out);
+  // with traction, the flow's traction over the whole bead, with the flow's net force along x
+  // and y
   if (p_.air_load == AirLoadModel::cross_flow) {
     std::vector<Vec3> forces;
     std::vector<double> times;
