@@ -231,23 +231,24 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
   for (std::size_t k = 0; k < npd.size(); ++k) {
     const double m = double(seeds.size());
     std::vector<double> row{npd[k], m, nodes_sum[k] / m, wall_sum[k] / m};
+    std::vector<SampleStatistics> st;
     for (std::size_t i = 0; i < n_closures; ++i) {
-      const auto st = sample_statistics(ratio[i][k]);
-      row.insert(row.end(), {st.mean, st.std, st.sem, st.min, st.max});
-      if (i == 4) mean_beetstra.push_back(st.mean);
-      if (i == 1) mean_ergun.push_back(st.mean);
+      st.push_back(sample_statistics(ratio[i][k]));
+      row.insert(row.end(), {st[i].mean, st[i].std, st[i].sem, st[i].min, st[i].max});
     }
+    constexpr std::size_t ergun = 1, beetstra = 4; // in `closures`
+    mean_beetstra.push_back(st[beetstra].mean);
+    mean_ergun.push_back(st[ergun].mean);
     average_csv.row(row);
-    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[4][k],
+    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[beetstra][k],
                           k == 0 ? "PACKINGS / BEETSTRA" : "", 0);
-    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[1][k],
+    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[ergun][k],
                           k == 0 ? "PACKINGS / ERGUN" : "", 1);
     if (!quiet && seeds.size() > 1)
       std::printf("%.0f nodes/diameter, %zu packings: -dp/dx over Beetstra %.3f +- %.3f (std), "
                   "over Ergun %.3f +- %.3f\n",
-                  npd[k], seeds.size(), sample_statistics(ratio[4][k]).mean,
-                  sample_statistics(ratio[4][k]).std, sample_statistics(ratio[1][k]).mean,
-                  sample_statistics(ratio[1][k]).std);
+                  npd[k], seeds.size(), st[beetstra].mean, st[beetstra].std, st[ergun].mean,
+                  st[ergun].std);
   }
   seeds_plot.add_line(npd, mean_beetstra, "MEAN / BEETSTRA", 0);
   seeds_plot.add_line(npd, mean_ergun, "MEAN / ERGUN", 1);
