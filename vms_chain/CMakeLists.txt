@@ -2,6 +2,7 @@
 add_library(airgrain_chain STATIC
   axisymmetric_flow.cc
   chain_3d.cc
+  chain_3d_dynamics.cc
   bead_contact.cc
   chain_dynamics.cc
   chain_parameters.cc

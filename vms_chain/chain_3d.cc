@@ -147,6 +147,12 @@ struct Chain3dModel::Impl {
   std::vector<std::array<types::global_dof_index, 2>> centre_dofs;
   Vector<double> solution;
   bool built = false;
+  // the prestressed state of solve_normal: displacement, pair states and forces (the march's
+  // reference, chain_3d_dynamics.h)
+  Vector<double> prestress_solution;
+  std::vector<PairState> prestress_state;
+  std::vector<double> prestress_lambda, prestress_tau;
+  bool prestressed = false;
   double rotation = 0;   // relative rotation theta_rel of the clamped end hemispheres [rad]
   double wall_shift = 0; // y displacement of the wall at the +x end in the present solve [m]
   std::vector<double> contact_x; // the contact points (x, 0, 0): mid-planes, then the walls
@@ -531,6 +537,68 @@ struct Chain3dModel::Impl {
     }
   }
 
+  // The cell's elastic stiffness sigma(u) : eps(v) for the primitive vector element (deal.II
+  // step-8), added to ke:
+  //   K_ij = int lambda d_ci phi_i d_cj phi_j + mu (d_cj phi_i d_ci phi_j + delta_cicj grad
+  //   phi_i . grad phi_j)
+  void add_cell_stiffness(const FEValues<3>& fv, const std::vector<unsigned>& comp,
+                          FullMatrix<double>& ke) const {
+    const unsigned n = fe.n_dofs_per_cell();
+    std::vector<Tensor<1, 3>> grad(n);
+    for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+      const double w = fv.JxW(q);
+      for (unsigned i = 0; i < n; ++i) grad[i] = fv.shape_grad(i, q);
+      for (unsigned i = 0; i < n; ++i) {
+        const unsigned ci = comp[i];
+        for (unsigned j = 0; j <= i; ++j) {
+          const unsigned cj = comp[j];
+          double v = lambda_lame * grad[i][ci] * grad[j][cj] + mu_lame * grad[i][cj] * grad[j][ci];
+          if (ci == cj) v += mu_lame * (grad[i] * grad[j]);
+          const double add = v * w;
+          ke(i, j) += add;
+          if (j != i) ke(j, i) += add;
+        }
+      }
+    }
+  }
+
+  // The cell's share of the air load, added to fe_rhs (and its y component, one half of the
+  // model, to air_y).
+  void add_cell_air_load(const DoFHandler<3>::active_cell_iterator& cell, FEFaceValues<3>& ffv,
+                         Vector<double>& fe_rhs, double& air_y) const {
+    if (!cell->at_boundary()) return;
+    const unsigned n = fe.n_dofs_per_cell();
+    const unsigned nq = ffv.n_quadrature_points;
+    const FEValuesExtractors::Vector disp(0);
+    // The air load: pressure Delta p_k on the lower half (y < 0) of bead k's surface,
+    // traction t = -Delta p_k n (net Delta p_k pi R^2 along +y on bead k): Delta p, or the
+    // pressure of Chain3dSettings::bead_air_force (bead_pressure)
+    const double dp = bead_pressure.empty() ? s.air_pressure : bead_pressure[cell->material_id()];
+    // or the flow's traction over the whole bead (Chain3dSettings::bead_air_traction)
+    if (!face_traction.empty()) {
+      for (const unsigned f : cell->face_indices()) {
+        const auto it = face_traction.find({cell->active_cell_index(), f});
+        if (it == face_traction.end()) continue;
+        ffv.reinit(cell, f);
+        for (unsigned q = 0; q < nq; ++q) {
+          for (unsigned i = 0; i < n; ++i)
+            fe_rhs(i) += (ffv[disp].value(i, q) * it->second[q]) * ffv.JxW(q);
+          air_y += it->second[q][1] * ffv.JxW(q);
+        }
+      }
+    } else if (dp != 0)
+      for (const unsigned f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == surface_id &&
+            cell->face(f)->center()[1] < 0) {
+          ffv.reinit(cell, f);
+          for (unsigned q = 0; q < nq; ++q) {
+            for (unsigned i = 0; i < n; ++i)
+              fe_rhs(i) += -dp * (ffv[disp].value(i, q) * ffv.normal_vector(q)) * ffv.JxW(q);
+            air_y += -dp * ffv.normal_vector(q)[1] * ffv.JxW(q);
+          }
+        }
+  }
+
   // air_force (if given): the applied air load along y on the whole chain, both halves [N]
   void assemble(const AffineConstraints<double>& c, TrilinosWrappers::SparseMatrix& k,
                 Vector<double>& rhs, bool air_load, double* air_force = nullptr) const {
@@ -555,8 +623,6 @@ struct Chain3dModel::Impl {
     FullMatrix<double> ke(n, n);
     Vector<double> fe_rhs(n);
     std::vector<types::global_dof_index> idx(n);
-    const FEValuesExtractors::Vector disp(0);
-    std::vector<Tensor<1, 3>> grad(n);
     std::vector<unsigned> comp(n);
     for (unsigned i = 0; i < n; ++i) comp[i] = fe.system_to_component_index(i).first;
     for (const auto& cell : dof.active_cell_iterators()) {
@@ -564,58 +630,69 @@ struct Chain3dModel::Impl {
       fv.reinit(cell);
       ke = 0;
       fe_rhs = 0;
-      // sigma(u) : eps(v) for the primitive vector element (deal.II step-8):
-      //   K_ij = int lambda d_ci phi_i d_cj phi_j + mu (d_cj phi_i d_ci phi_j + delta_cicj grad
-      //   phi_i . grad phi_j)
-      for (unsigned q = 0; q < quad.size(); ++q) {
-        const double w = fv.JxW(q);
-        for (unsigned i = 0; i < n; ++i) grad[i] = fv.shape_grad(i, q);
-        for (unsigned i = 0; i < n; ++i) {
-          const unsigned ci = comp[i];
-          for (unsigned j = 0; j <= i; ++j) {
-            const unsigned cj = comp[j];
-            double v =
-                lambda_lame * grad[i][ci] * grad[j][cj] + mu_lame * grad[i][cj] * grad[j][ci];
-            if (ci == cj) v += mu_lame * (grad[i] * grad[j]);
-            ke(i, j) += v * w;
-          }
-        }
-      }
-      for (unsigned i = 0; i < n; ++i)
-        for (unsigned j = i + 1; j < n; ++j) ke(i, j) = ke(j, i);
-      // The air load: pressure Delta p_k on the lower half (y < 0) of bead k's surface,
-      // traction t = -Delta p_k n (net Delta p_k pi R^2 along +y on bead k): Delta p, or the
-      // pressure of Chain3dSettings::bead_air_force (bead_pressure)
-      const double dp = bead_pressure.empty() ? s.air_pressure : bead_pressure[cell->material_id()];
-      // or the flow's traction over the whole bead (Chain3dSettings::bead_air_traction)
-      if (air_load && !face_traction.empty() && cell->at_boundary()) {
-        for (const unsigned f : cell->face_indices()) {
-          const auto it = face_traction.find({cell->active_cell_index(), f});
-          if (it == face_traction.end()) continue;
-          ffv.reinit(cell, f);
-          for (unsigned q = 0; q < fquad.size(); ++q) {
-            for (unsigned i = 0; i < n; ++i)
-              fe_rhs(i) += (ffv[disp].value(i, q) * it->second[q]) * ffv.JxW(q);
-            air_y += it->second[q][1] * ffv.JxW(q);
-          }
-        }
-      } else if (air_load && dp != 0 && cell->at_boundary())
-        for (const unsigned f : cell->face_indices())
-          if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == surface_id &&
-              cell->face(f)->center()[1] < 0) {
-            ffv.reinit(cell, f);
-            for (unsigned q = 0; q < fquad.size(); ++q) {
-              for (unsigned i = 0; i < n; ++i)
-                fe_rhs(i) += -dp * (ffv[disp].value(i, q) * ffv.normal_vector(q)) * ffv.JxW(q);
-              air_y += -dp * ffv.normal_vector(q)[1] * ffv.JxW(q);
-            }
-          }
+      add_cell_stiffness(fv, comp, ke);
+      if (air_load) add_cell_air_load(cell, ffv, fe_rhs, air_y);
       cell->get_dof_indices(idx);
       c.distribute_local_to_global(ke, fe_rhs, idx, k, rhs);
     }
     k.compress(VectorOperation::add);
     if (n_ranks > 1) sum_over_ranks(rhs);
     if (air_force) *air_force = 2 * (n_ranks > 1 ? Utilities::MPI::sum(air_y, comm) : air_y);
+  }
+
+  // The matrices of the march (chain_3d_dynamics.h), condensed with c (serial): stiffness
+  // K + K_G (K_G of the prestress `prestress_solution`, with geometric = true), the consistent
+  // mass M (both on one sparsity pattern) and the air load f.
+  void assemble_dynamics(const AffineConstraints<double>& c, bool geometric,
+                         TrilinosWrappers::SparseMatrix& k, TrilinosWrappers::SparseMatrix& m,
+                         Vector<double>& rhs) const {
+    DynamicSparsityPattern dsp(dof.n_dofs());
+    DoFTools::make_sparsity_pattern(dof, dsp, c, false);
+    k.reinit(dsp);
+    m.reinit(dsp);
+    rhs.reinit(dof.n_dofs());
+    const QGauss<3> quad(s.degree + 1);
+    FEValues<3> fv(mapping, fe, quad, update_values | update_gradients | update_JxW_values);
+    const QGauss<2> fquad(s.degree + 1);
+    FEFaceValues<3> ffv(mapping, fe, fquad,
+                        update_values | update_normal_vectors | update_JxW_values |
+                            update_quadrature_points);
+    const unsigned n = fe.n_dofs_per_cell();
+    FullMatrix<double> ke(n, n), me(n, n);
+    Vector<double> fe_rhs(n);
+    std::vector<types::global_dof_index> idx(n);
+    std::vector<unsigned> comp(n);
+    for (unsigned i = 0; i < n; ++i) comp[i] = fe.system_to_component_index(i).first;
+    const FEValuesExtractors::Vector disp(0);
+    std::vector<Tensor<2, 3>> grad_u0(quad.size());
+    double air_y = 0;
+    for (const auto& cell : dof.active_cell_iterators()) {
+      fv.reinit(cell);
+      ke = 0;
+      me = 0;
+      fe_rhs = 0;
+      add_cell_stiffness(fv, comp, ke);
+      if (geometric) fv[disp].get_function_gradients(prestress_solution, grad_u0);
+      for (unsigned q = 0; q < quad.size(); ++q) {
+        const double w = fv.JxW(q);
+        // K_G,ij = int grad phi_i . sigma0 grad phi_j dV for c_i = c_j (chain_3d_dynamics.h)
+        const Tensor<2, 3> sigma0 =
+            geometric ? Tensor<2, 3>(stress_of(symmetrize(grad_u0[q]), lambda_lame, mu_lame))
+                      : Tensor<2, 3>();
+        for (unsigned i = 0; i < n; ++i)
+          for (unsigned j = 0; j < n; ++j) {
+            if (comp[i] != comp[j]) continue;
+            me(i, j) += s.density * fv.shape_value(i, q) * fv.shape_value(j, q) * w;
+            if (geometric) ke(i, j) += (fv.shape_grad(i, q) * (sigma0 * fv.shape_grad(j, q))) * w;
+          }
+      }
+      add_cell_air_load(cell, ffv, fe_rhs, air_y);
+      cell->get_dof_indices(idx);
+      c.distribute_local_to_global(ke, fe_rhs, idx, k, rhs);
+      c.distribute_local_to_global(me, idx, m);
+    }
+    k.compress(VectorOperation::add);
+    m.compress(VectorOperation::add);
   }
 
   // MPI: this rank's entries of the replicated v, and the replicated vector of the owned parts
@@ -946,6 +1023,256 @@ struct Chain3dModel::Impl {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  void save_prestress() {
+    prestress_solution = solution;
+    prestress_state.clear();
+    prestress_lambda.clear();
+    prestress_tau.clear();
+    for (const auto& p : pairs) {
+      prestress_state.push_back(p.state);
+      prestress_lambda.push_back(p.lambda);
+      prestress_tau.push_back(p.tau);
+    }
+    prestressed = res.converged;
+  }
+
+  // The displaced centre (x, y) of every bead for the displacement u [m].
+  std::vector<std::array<double, 2>> centres_of(const Vector<double>& u) const {
+    std::vector<std::array<double, 2>> c(s.n_beads, {0.0, 0.0});
+    for (unsigned k = 0; k < s.n_beads; ++k)
+      for (unsigned comp = 0; comp < 2; ++comp)
+        if (centre_dofs[k][comp] != numbers::invalid_dof_index)
+          c[k][comp] = u(centre_dofs[k][comp]);
+    return c;
+  }
+
+  // w^T (K + K_G) w for the rigid rotation w = e_z x (X - c_k) of bead k alone (unit angle),
+  // both halves [N m / rad] (header)
+  double rotation_stiffness(unsigned k, bool geometric) const {
+    if (!prestressed)
+      throw std::logic_error("Chain3dModel: rotation stiffness before solve_normal");
+    if (k >= s.n_beads || n_ranks > 1)
+      throw std::invalid_argument("Chain3dModel: rotation stiffness needs a bead index, one rank");
+    AffineConstraints<double> none;
+    none.close();
+    TrilinosWrappers::SparseMatrix kk, mm;
+    Vector<double> f;
+    assemble_dynamics(none, geometric, kk, mm, f);
+    Vector<double> w(dof.n_dofs()), kw(dof.n_dofs());
+    for (const auto& [d, p] : support)
+      if (dof_bead[d] == k) {
+        // u_x = -(Y - c_y), u_y = X - c_x
+        if (component_of(d) == 0) w(d) = -p[1];
+        if (component_of(d) == 1) w(d) = p[0] - centre(k);
+      }
+    kk.vmult(kw, w);
+    return 2 * (w * kw);
+  }
+
+  // The linearized elastodynamics of the prestressed chain (chain_3d_dynamics.h).
+  Chain3dMarchResult march(const Chain3dMarchSettings& ms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!prestressed) throw std::logic_error("Chain3dModel::march needs a converged solve_normal");
+    if (walls()) throw std::invalid_argument("Chain3dModel::march needs clamped ends");
+    if (n_ranks > 1) throw std::invalid_argument("Chain3dModel::march runs on one MPI rank");
+    if (!(ms.time_step > 0) || !(ms.end_time > 0) || !(ms.output_interval > 0) ||
+        !(ms.after_breach >= 0))
+      throw std::invalid_argument("Chain3dModel::march: time step, end time, output interval > 0");
+    const NewmarkCoefficients nm(ms.newmark_gamma);
+    Chain3dMarchResult out;
+    // the increment's constraints: the base ones (homogeneous: no shift, no rotation) and every
+    // pair in contact at the prestress tied in all free components
+    AffineConstraints<double> base, c;
+    base_constraints(base, 0.0);
+    base.close();
+    c.merge(base);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (prestress_state[i] == PairState::open) continue;
+      for (unsigned comp = 0; comp < 3; ++comp)
+        if (!base.is_constrained(pairs[i].b.d[comp]) && !base.is_constrained(pairs[i].a.d[comp]))
+          add_pair_constraint(c, pairs[i], comp, 0.0);
+    }
+    c.close();
+    TrilinosWrappers::SparseMatrix kc, mc, kb, mb, a_eff;
+    Vector<double> fc, fb;
+    assemble_dynamics(c, ms.geometric_stiffness, kc, mc, fc);
+    assemble_dynamics(base, ms.geometric_stiffness, kb, mb, fb);
+    const double dt = ms.time_step;
+    const double c0 = 1 / (nm.beta * dt * dt), c1 = 1 / (nm.beta * dt), c2 = 1 / (2 * nm.beta) - 1;
+    a_eff.copy_from(kc);
+    a_eff.add(c0, mc);
+    TrilinosWrappers::PreconditionAMG amg;
+    std::vector<std::vector<bool>> modes;
+    DoFTools::extract_constant_modes(dof, ComponentMask(), modes);
+    amg.initialize(a_eff, elastic_amg_data(s.degree > 1, modes));
+
+    // the static response to the air load with the march's stiffness (K + K_G or K): CG fails
+    // where K + K_G is not positive definite (the prestress beyond the chain's buckling load)
+    Vector<double> w_static(dof.n_dofs());
+    {
+      TrilinosWrappers::PreconditionAMG amg_static;
+      amg_static.initialize(kc, elastic_amg_data(s.degree > 1, modes));
+      SolverControl sc(20000, std::max(1e-300, s.solver_tolerance * fc.l2_norm()));
+      SolverCG<Vector<double>> cg_static(sc);
+      try {
+        cg_static.solve(kc, w_static, fc, amg_static);
+        c.distribute(w_static);
+        out.static_solved = true;
+        for (const auto& ctr : centres_of(w_static)) out.static_deflection.push_back(ctr[1]);
+      } catch (const SolverControl::NoConvergence&) {
+        out.static_solved = false;
+      }
+    }
+    out.setup_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    const unsigned nc = s.n_beads - 1;
+    const unsigned every = std::max(1u, unsigned(std::lround(ms.output_interval / dt)));
+    const auto c_pre = centres_of(prestress_solution);
+    Vector<double> w(dof.n_dofs()), v(dof.n_dofs()), acc(dof.n_dofs()), w_new(dof.n_dofs()),
+        z(dof.n_dofs()), rhs(dof.n_dofs()), reaction(dof.n_dofs());
+    std::vector<double> amplitude; // the largest |w_y| of a bead centre, at the outputs
+    const auto centres_now = [&]() {
+      auto ctr = centres_of(w);
+      for (unsigned k = 0; k < s.n_beads; ++k) ctr[k][0] += c_pre[k][0], ctr[k][1] += c_pre[k][1];
+      return ctr;
+    };
+    const auto overlaps = [&](const std::vector<std::array<double, 2>>& ctr) {
+      std::vector<double> o(nc);
+      for (unsigned k = 0; k < nc; ++k)
+        o[k] = bead_pair_overlap(s.radius, spacing,
+                                 {ctr[k + 1][0] - ctr[k][0], ctr[k + 1][1] - ctr[k][1]});
+      return o;
+    };
+    std::vector<double> overlap_prev = overlaps(c_pre);
+    // the prestress's normal force of every contact, and its flat-punch lift-off moment a F / 3
+    // (the tilted patch loses contact at its edge there; Johnson 1985 Sec. 5.2)
+    std::vector<double> fn0(nc, 0.0);
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      if (prestress_state[i] != PairState::open && pairs[i].contact < nc)
+        fn0[pairs[i].contact] += 2 * prestress_lambda[i];
+    // every step: the linear contact forces, the residual of the base system on the pairs' b rows
+    // plus the prestress's, summed per contact; the rolling moment about z of the forces on bead
+    // k+1 about the contact centre (Contact3dResult::rolling_moment); the tension the tied pairs
+    // would carry; the friction ratio and the moment against the lift-off moment
+    std::vector<double> fn(nc), ft(nc), moment(nc);
+    const auto contact_forces = [&](double t) {
+      kb.vmult(reaction, w);
+      mb.vmult_add(reaction, acc);
+      reaction -= fb;
+      std::fill(fn.begin(), fn.end(), 0.0);
+      std::fill(ft.begin(), ft.end(), 0.0);
+      std::fill(moment.begin(), moment.end(), 0.0);
+      std::vector<double> tension(nc, 0.0);
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const auto& p = pairs[i];
+        if (prestress_state[i] == PairState::open || p.contact >= nc) continue;
+        const double lambda = prestress_lambda[i] + reaction(p.b.d[0]);
+        const double tau = prestress_tau[i] + reaction(p.b.d[1]);
+        fn[p.contact] += 2 * lambda;
+        ft[p.contact] += 2 * tau;
+        moment[p.contact] += 2 * (p.b.p[1] * lambda - (p.b.p[0] - mid_plane(p.contact)) * tau);
+        tension[p.contact] += 2 * std::max(0.0, -lambda);
+      }
+      for (unsigned k = 0; k < nc; ++k) {
+        const double ratio = s.friction > 0 && fn[k] > 0 ? std::abs(ft[k]) / (s.friction * fn[k])
+                                                         : std::numeric_limits<double>::infinity();
+        out.max_friction_ratio = std::max(out.max_friction_ratio, ratio);
+        if (ratio > 1 && !out.yielded) {
+          out.yielded = true;
+          out.yield_time = t;
+          out.yield_contact = int(k);
+        }
+        out.max_tension_fraction = std::max(out.max_tension_fraction, tension[k] / fn0[k]);
+        const double m_ratio = std::abs(moment[k]) / (a_hertz * fn0[k] / 3);
+        out.max_rolling_moment_ratio = std::max(out.max_rolling_moment_ratio, m_ratio);
+        if (m_ratio >= 1 && out.liftoff_time < 0) {
+          out.liftoff_time = t;
+          out.liftoff_contact = int(k);
+        }
+      }
+    };
+    // one output: centres, rotations, overlaps, contact forces and moments
+    const auto record = [&](double t) {
+      const auto ctr = centres_now();
+      out.time.push_back(t);
+      out.centre_displacement.push_back(ctr);
+      Vector<double> u(prestress_solution);
+      u += w;
+      std::vector<double> rot(s.n_beads);
+      for (unsigned k = 0; k < s.n_beads; ++k) {
+        std::vector<Tensor<1, 3>> g(3);
+        VectorTools::point_gradient(mapping, dof, u, Point<3>(centre(k), 0, 1e-6 * s.radius), g);
+        rot[k] = 0.5 * (g[1][0] - g[0][1]);
+      }
+      out.centre_rotation.push_back(rot);
+      out.overlap.push_back(overlaps(ctr));
+      out.normal_force.push_back(fn);
+      out.tangential_force.push_back(ft);
+      out.rolling_moment.push_back(moment);
+      double amp = 0;
+      for (unsigned k = 0; k < s.n_beads; ++k)
+        amp = std::max(amp, std::abs(ctr[k][1] - c_pre[k][1]));
+      amplitude.push_back(amp);
+    };
+    contact_forces(0.0);
+    record(0.0);
+    SolverControl control(20000, 1.0);
+    SolverCG<Vector<double>> cg(control);
+    const unsigned n_steps = unsigned(std::ceil(ms.end_time / dt - 1e-9));
+    double t_stop = ms.end_time;
+    for (unsigned step = 1; step <= n_steps; ++step) {
+      const double t = step * dt;
+      // Newmark: (K + K_G + c0 M) w_{n+1} = f + M (c0 w_n + c1 v_n + c2 a_n)
+      z.equ(c0, w);
+      z.add(c1, v, c2, acc);
+      mc.vmult(rhs, z);
+      rhs += fc;
+      c.set_zero(rhs);
+      control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
+      w_new = w;
+      try {
+        cg.solve(a_eff, w_new, rhs, amg);
+      } catch (const SolverControl::NoConvergence&) {
+        out.linear_solver_failed = true;
+        break;
+      }
+      out.cg_iterations += control.last_step();
+      c.distribute(w_new);
+      // a_{n+1} = c0 (w_{n+1} - w_n) - c1 v_n - c2 a_n;  v_{n+1} = v_n + dt ((1-g) a_n + g a_{n+1})
+      z = w_new;
+      z -= w;
+      z *= c0;
+      z.add(-c1, v, -c2, acc); // a_{n+1}
+      v.add(dt * (1 - nm.gamma), acc, dt * nm.gamma, z);
+      acc = z;
+      w = w_new;
+      out.steps = step;
+      contact_forces(t);
+      // the breach: the first contact whose overlap from the centres reaches 0 (interpolated)
+      const auto ov = overlaps(centres_now());
+      for (unsigned k = 0; k < nc && !out.breached; ++k)
+        if (ov[k] <= 0) {
+          out.breached = true;
+          out.breach_contact = int(k);
+          const double f = overlap_prev[k] / (overlap_prev[k] - ov[k]);
+          out.chain_lifetime = t - dt + f * dt;
+          t_stop = std::min(ms.end_time, t + ms.after_breach);
+        }
+      overlap_prev = ov;
+      if (ms.progress) ms.progress(step, t);
+      const bool last =
+          (out.breached && ms.stop_at_breach && t >= t_stop - 1e-12 * dt) || step == n_steps;
+      if (step % every == 0 || last) record(t);
+      if (last) break;
+    }
+    // the growth rate over the second half of the march (up to the breach)
+    const double t_end = out.breached ? out.chain_lifetime : out.time.back();
+    out.growth_rate = exponential_growth_rate(out.time, amplitude, 0.5 * t_end, t_end);
+    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+  }
+
   void evaluate_contacts() {
     res.contacts.assign(s.n_beads - 1, Contact3dResult{});
     res.wall_contacts.assign(walls() ? 2 : 0, Contact3dResult{});
@@ -1112,6 +1439,7 @@ const Chain3dResult& Chain3dModel::solve_normal() {
   impl_->res.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   impl_->solve_state(0.0, false);
+  impl_->save_prestress();
   return impl_->res;
 }
 
@@ -1133,6 +1461,13 @@ const Chain3dResult& Chain3dModel::solve_rotation(double theta_rel) {
   impl_->solve_state(0.0, true);
   impl_->rotation = 0;
   return impl_->res;
+}
+
+Chain3dMarchResult Chain3dModel::march(const Chain3dMarchSettings& settings) {
+  return impl_->march(settings);
+}
+double Chain3dModel::rotation_stiffness(unsigned bead, bool geometric) const {
+  return impl_->rotation_stiffness(bead, geometric);
 }
 
 const Chain3dResult& Chain3dModel::result() const {

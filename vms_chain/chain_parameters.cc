@@ -284,6 +284,29 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("study resolutions", "1:1, 1:2, 1:4, 2:1, 2:2",
                     Patterns::List(Patterns::Anything()),
                     "Accuracy study with model = 3d: degree:cells per contact radius, two beads");
+  prm.enter_subsection("Lifetime");
+  prm.declare_entry("march", "false", Patterns::Bool(),
+                    "The 3D chain's own lifetime: the linearized elastodynamics of the "
+                    "prestressed chain, M w'' + (K + K_G) w = f_air, with the prestress's "
+                    "initial-stress matrix K_G, the contacts in contact at the prestress tied, "
+                    "Newmark in time from rest; the breach from the exact distance of the "
+                    "displaced bead centres (docs/chain.md Sec. 8b). Clamped ends, one MPI rank");
+  prm.declare_entry("time step", "1e-6", Patterns::Double(0), "dt of the march [s]");
+  prm.declare_entry("end time", "1e-3", Patterns::Double(0),
+                    "the march's last time, if no contact breaches before [s]");
+  prm.declare_entry("output interval", "1e-5", Patterns::Double(0),
+                    "time between the rows of lifetime_3d.csv [s]");
+  prm.declare_entry("newmark gamma", "0.6", Patterns::Double(0.5, 1),
+                    "Newmark's gamma, beta = (gamma + 1/2)^2 / 4: 0.5 conserves energy, above it "
+                    "damps the elastic waves that dt does not resolve");
+  prm.declare_entry("geometric stiffness", "true", Patterns::Bool(),
+                    "include the initial-stress matrix K_G of the prestress (false: the "
+                    "linear elastic chain, without the P-Delta effect of its compression)");
+  prm.declare_entry("compare with rigid beads", "true", Patterns::Bool(),
+                    "also march the same chain as rigid beads in granular/ (the N - 2 inner "
+                    "beads between two fixed beads, the same air load), rotation free and with "
+                    "the elastic patch, and report their lifetimes and wall times");
+  prm.leave_subsection();
   prm.leave_subsection();
   prm.leave_subsection();
 
@@ -538,6 +561,39 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
                        "a list of degree:cells per contact radius, degree 1 or 2, cells >= 1");
     study_3d.push_back({unsigned(deg), cells});
   }
+  prm.enter_subsection("Lifetime");
+  lifetime_3d = prm.get_bool("march");
+  march_3d = Chain3dMarchSettings{};
+  march_3d.time_step = prm.get_double("time step");
+  march_3d.end_time = prm.get_double("end time");
+  march_3d.output_interval = prm.get_double("output interval");
+  march_3d.newmark_gamma = prm.get_double("newmark gamma");
+  march_3d.geometric_stiffness = prm.get_bool("geometric stiffness");
+  march_3d.after_breach = 0;
+  compare_march_with_rigid_beads = prm.get_bool("compare with rigid beads");
+  if (lifetime_3d) {
+    if (!(march_3d.time_step > 0))
+      reject_parameter(file, "Prestress/3D/Lifetime/time step", text(march_3d.time_step), "> 0");
+    if (!(march_3d.end_time >= march_3d.time_step))
+      reject_parameter(file, "Prestress/3D/Lifetime/end time", text(march_3d.end_time),
+                       ">= Prestress/3D/Lifetime/time step");
+    if (!(march_3d.output_interval > 0))
+      reject_parameter(file, "Prestress/3D/Lifetime/output interval",
+                       text(march_3d.output_interval), "> 0");
+    if (march_3d.end_time / march_3d.time_step > 1e6)
+      reject_parameter(file, "Prestress/3D/Lifetime/end time", text(march_3d.end_time),
+                       "at most 1e6 time steps (each is an AMG-CG solve)");
+    if (chain3d.supports != EndSupport3d::clamped)
+      reject_parameter(file, "Prestress/3D/Lifetime/march", "true",
+                       "only with Prestress/3D/end supports = clamped");
+    if (prestress != PrestressModel::three_d)
+      reject_parameter(file, "Prestress/3D/Lifetime/march", "true",
+                       "only with Prestress/model = 3d");
+    if (chain3d.n_beads < 3)
+      reject_parameter(file, "Prestress/3D/Lifetime/march", "true",
+                       "needs Chain/number of beads >= 3 (the clamped end beads and a free one)");
+  }
+  prm.leave_subsection();
   prm.leave_subsection();
   prm.leave_subsection();
   if (prestress == PrestressModel::three_d && mode == ChainMode::chain) {

@@ -43,6 +43,10 @@ struct ChainParameters {
   // Prestress/model = 3d with the cross flow: the flow's traction over each whole bead (true) or
   // the uniform pressure on its lower half with the flow's net force (Prestress/3D/cross-flow load)
   bool cross_flow_traction_3d = false;
+  // Prestress/3D/Lifetime: the 3D chain's own lifetime (vms_chain/chain_3d_dynamics.h)
+  bool lifetime_3d = false;
+  Chain3dMarchSettings march_3d;
+  bool compare_march_with_rigid_beads = true;
   ContactModulus contact_modulus = ContactModulus::galerkin;
   bool compare_with_hertz_chain = true;
   bool accept_unsafe_dt = false;

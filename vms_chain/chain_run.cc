@@ -20,6 +20,7 @@
 #include "core/iso_time.h"
 #include "core/json_writer.h"
 #include "core/parameters.h"
+#include "core/progress.h"
 #include "core/run_directory.h"
 #include "core/run_manifest.h"
 #include "core/series_csv.h"
@@ -85,6 +86,8 @@ private:
                        std::vector<std::vector<BeadTractionSample>>* traction = nullptr);
   int run_accuracy_study();
   int run_chain_3d();
+  int run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s, const Chain3dResult& pre,
+                      const Chain3dResult& air);
   int run_accuracy_study_3d();
   int run_lifetime_sweep();
   void write_history(const ChainDynamicsResult& r, const std::string& stem);
@@ -589,6 +592,157 @@ int ChainRun::run_accuracy_study() {
 // load Delta p on the lower half of every bead from that state, per-contact figures, VTU and the
 // pictures on the plane through the axis; then two beads at the same resolution for the FE normal
 // and tangential contact stiffness against the Hertz-Mindlin laws of granular/.
+// The 3D chain's own lifetime (Prestress/3D/Lifetime, vms_chain/chain_3d_dynamics.h): the march
+// from the prestress under the chain's air load, its outputs and figures, and beside it the same
+// chain of rigid beads in granular/'s DEM (the N - 2 inner beads between two fixed beads: the
+// clamped end beads of the FE chain), rotation free and with the elastic patch.
+int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
+                              const Chain3dResult& pre, const Chain3dResult& air) {
+  const int t_march = timers_.add("lifetime 3d", TimerTable::Kind::effect,
+                                  "3D chain: Newmark march of M w'' + (K + K_G) w = f_air");
+  const int t_rigid = timers_.add("rigid-bead chain", TimerTable::Kind::effect,
+                                  "the same chain of rigid beads (granular/ DEM)");
+  const int t_out = timers_.add("lifetime output", TimerTable::Kind::phase, "CSV and PNG");
+  const unsigned nb = s.n_beads, nc = nb - 1, mid = nb / 2;
+  // the prestress's geometric stiffness of a rigid rotation of the middle bead, against the
+  // virial of its two contact forces -(F_left + F_right) R
+  double k_rot = 0;
+  Chain3dMarchResult r;
+  {
+    auto sc = timers_.scope(t_march);
+    k_rot = chain.rotation_stiffness(mid, true);
+    if (!cl_.quiet)
+      std::cerr << "3d lifetime: march to " << num(p_.march_3d.end_time) << " s, dt "
+                << num(p_.march_3d.time_step) << " s ("
+                << (p_.march_3d.geometric_stiffness ? "with" : "without")
+                << " the geometric stiffness)\n";
+    Chain3dMarchSettings ms = p_.march_3d;
+    const auto n_steps = std::int64_t(std::ceil(ms.end_time / ms.time_step - 1e-9));
+    ProgressDisplay progress(!cl_.quiet && ProgressDisplay::stderr_is_terminal(), n_steps);
+    ms.progress = [&](unsigned step, double t) { progress.update(step, t, nb); };
+    r = chain.march(ms);
+    progress.finish();
+  }
+  const double virial =
+      -(pre.contacts[mid - 1].normal_force + pre.contacts[mid].normal_force) * s.radius;
+  if (r.linear_solver_failed) {
+    std::cerr << "airgrain-chain: a linear solve (AMG-CG) of the 3D lifetime march did not "
+                 "converge at t = "
+              << num(r.steps * p_.march_3d.time_step) << " s\n";
+    return exit_numerical_instability;
+  }
+  {
+    auto sc = timers_.scope(t_out);
+    std::vector<std::string> cols{"time [s]"};
+    for (unsigned k = 0; k < nb; ++k) cols.push_back("ux_" + std::to_string(k + 1) + " [m]");
+    for (unsigned k = 0; k < nb; ++k) cols.push_back("uy_" + std::to_string(k + 1) + " [m]");
+    for (unsigned k = 0; k < nb; ++k)
+      cols.push_back("rotation_" + std::to_string(k + 1) + " [rad]");
+    for (unsigned k = 0; k < nc; ++k) cols.push_back("overlap_" + std::to_string(k + 1) + " [m]");
+    for (unsigned k = 0; k < nc; ++k)
+      cols.push_back("normal_force_" + std::to_string(k + 1) + " [N]");
+    for (unsigned k = 0; k < nc; ++k)
+      cols.push_back("tangential_force_" + std::to_string(k + 1) + " [N]");
+    for (unsigned k = 0; k < nc; ++k)
+      cols.push_back("rolling_moment_" + std::to_string(k + 1) + " [N m]");
+    SeriesCsv csv(dir_->file("lifetime_3d.csv"), cols);
+    std::vector<std::vector<Vec3>> shown; // from the prestressed state, for the picture
+    for (std::size_t i = 0; i < r.time.size(); ++i) {
+      std::vector<double> row{r.time[i]};
+      for (unsigned k = 0; k < nb; ++k) row.push_back(r.centre_displacement[i][k][0]);
+      for (unsigned k = 0; k < nb; ++k) row.push_back(r.centre_displacement[i][k][1]);
+      for (unsigned k = 0; k < nb; ++k) row.push_back(r.centre_rotation[i][k]);
+      for (unsigned k = 0; k < nc; ++k) row.push_back(r.overlap[i][k]);
+      for (unsigned k = 0; k < nc; ++k) row.push_back(r.normal_force[i][k]);
+      for (unsigned k = 0; k < nc; ++k) row.push_back(r.tangential_force[i][k]);
+      for (unsigned k = 0; k < nc; ++k) row.push_back(r.rolling_moment[i][k]);
+      csv.row(row);
+      std::vector<Vec3> d(nb);
+      for (unsigned k = 0; k < nb; ++k)
+        d[k] = {r.centre_displacement[i][k][0] - pre.centre_displacement[k][0],
+                r.centre_displacement[i][k][1] - pre.centre_displacement[k][1], 0};
+      shown.push_back(d);
+    }
+    write_displacement_plot(r.time, shown, r.breached ? r.chain_lifetime : -1.0,
+                            dir_->file("displacement_3d.png"));
+  }
+  figure("3d_lifetime_chain_lifetime_s", r.breached ? r.chain_lifetime : -1.0);
+  figure("3d_lifetime_breach_contact", r.breach_contact);
+  figure("3d_lifetime_growth_rate_per_s", r.growth_rate);
+  figure("3d_lifetime_yield_time_s", r.yielded ? r.yield_time : -1.0);
+  figure("3d_lifetime_max_tangential_over_mu_normal", r.max_friction_ratio);
+  figure("3d_lifetime_max_tension_fraction", r.max_tension_fraction);
+  figure("3d_lifetime_max_rolling_moment_over_liftoff", r.max_rolling_moment_ratio);
+  figure("3d_lifetime_liftoff_time_s", r.liftoff_time);
+  // the prestress's P-Delta amplification of the air load's static deflection (the middle bead,
+  // against the K-only static solve of the air load): A = 1 / (1 - P / P_cr) for a load that
+  // deflects the chain in its buckling mode (Southwell)
+  if (r.static_solved && air.centre_displacement.size() == nb) {
+    const double u_k = air.centre_displacement[mid][1] - pre.centre_displacement[mid][1];
+    const double a = u_k != 0 ? r.static_deflection[mid] / u_k : 0.0;
+    figure("3d_lifetime_static_deflection_middle_m", r.static_deflection[mid]);
+    figure("3d_lifetime_static_amplification", a);
+  }
+  figure("3d_lifetime_static_positive_definite", r.static_solved ? 1.0 : 0.0);
+  figure("3d_lifetime_time_step_s", p_.march_3d.time_step);
+  figure("3d_lifetime_steps", r.steps);
+  figure("3d_lifetime_cg_iterations_per_step", r.steps ? double(r.cg_iterations) / r.steps : 0.0);
+  figure("3d_lifetime_setup_seconds", r.setup_seconds);
+  figure("3d_lifetime_wall_seconds", r.wall_seconds);
+  figure("3d_rotation_geometric_stiffness_N_m", k_rot);
+  figure("3d_rotation_geometric_stiffness_over_virial", virial != 0 ? k_rot / virial : 0.0);
+  if (!cl_.quiet)
+    std::cerr << "3d lifetime: "
+              << (r.breached ? "t_chain = " + num(r.chain_lifetime) + " s at contact " +
+                                   std::to_string(r.breach_contact + 1)
+                             : std::string("no breach"))
+              << ", growth rate " << num(r.growth_rate) << " 1/s, largest |T|/(mu F_n) "
+              << num(r.max_friction_ratio) << ", largest rolling moment / lift-off "
+              << num(r.max_rolling_moment_ratio) << " (" << r.steps << " steps, "
+              << num(r.wall_seconds) << " s)\n";
+  if (!p_.compare_march_with_rigid_beads) return exit_done;
+  // the same chain of rigid beads: the inner beads with the FE chain's air load on them
+  ChainDynamicsSettings d = p_.dynamics;
+  d.n_beads = int(nb) - 2;
+  d.supports = EndSupport::fixed_beads;
+  d.overlap = s.overlap;
+  d.diameter = 2 * s.radius;
+  d.air_forces.clear();
+  d.air_force_times.clear();
+  d.air_force_history.clear();
+  for (unsigned k = 1; k + 1 < nb; ++k) {
+    if (!s.bead_air_force.empty()) d.air_forces.push_back({0, s.bead_air_force[k], 0});
+    if (!s.bead_air_traction.empty())
+      d.air_forces.push_back({s.bead_air_traction[k].force[0], s.bead_air_traction[k].force[1], 0});
+  }
+  d.end_time = p_.march_3d.end_time;
+  d.stop_at_breach = true;
+  d.after_breach = 0;
+  const HertzContactPair pair =
+      HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio);
+  d.modulus_scale = pre.contacts[mid].normal_force / pair.force(s.overlap);
+  d.lock_rotation = false;
+  for (const bool patch : {false, true}) {
+    ChainDynamicsSettings e = d;
+    e.rolling_springs = patch;
+    check_time_step(p_, e);
+    ChainDynamicsResult dr;
+    {
+      auto sc = timers_.scope(t_rigid);
+      dr = run_chain_dynamics(e);
+    }
+    const std::string tag = patch ? "3d_lifetime_rigid_elastic_patch" : "3d_lifetime_rigid_free";
+    figure(tag + "_chain_lifetime_s", dr.breached ? dr.chain_lifetime : -1.0);
+    figure(tag + "_wall_seconds", dr.wall_seconds);
+    if (!cl_.quiet)
+      std::cerr << "rigid beads (" << (patch ? "elastic patch" : "rotation free") << "): "
+                << (dr.breached ? "t_chain = " + num(dr.chain_lifetime) + " s"
+                                : std::string("no breach"))
+                << " (" << num(dr.wall_seconds) << " s)\n";
+  }
+  return exit_done;
+}
+
 int ChainRun::run_chain_3d() {
   const int t_fe = timers_.add("prestress 3d", TimerTable::Kind::effect,
                                "3D chain: mesh, active-set frictional contact, AMG-CG");
@@ -784,6 +938,9 @@ int ChainRun::run_chain_3d() {
     figure("3d_walls_unbalanced_force_N", air.unbalanced_force);
     figure("3d_walls_sliding_acceleration_m_per_s2", air.sliding_acceleration);
   }
+
+  if (p_.lifetime_3d)
+    if (const int code = run_lifetime_3d(chain, s, pre, air)) return code;
 
   // Fine against coarse: two beads at this resolution, full stick for k_t.
   Chain3dSettings two = s;
@@ -1008,6 +1165,10 @@ int ChainRun::execute() {
   try {
     RunDirectory::check_usable(out, policy);
     if (p_.mode != ChainMode::accuracy_study) check_time_step(p_, p_.dynamics);
+    if (p_.lifetime_3d && p_.mode == ChainMode::chain &&
+        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+      throw InputError(cl_.case_file, "Prestress/3D/Lifetime/march", "true",
+                       "false with more than one MPI rank (the march runs on one rank)");
   } catch (const InputError&) {
     failed = 1;
     MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);

@@ -201,5 +201,33 @@ TEST(ChainParameters, ThreeDimensionalScene) {
   EXPECT_THROW(parse({"Prestress/model=3d", "Prestress/3D/cross-flow load=traction"}), InputError);
 }
 
+// The 3D chain's lifetime march (Prestress/3D/Lifetime): its settings, and what it refuses.
+TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
+  const std::string lifetime = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
+  const ChainParameters p = parse({}, lifetime);
+  EXPECT_TRUE(p.lifetime_3d);
+  EXPECT_DOUBLE_EQ(p.march_3d.time_step, 1e-6);
+  EXPECT_DOUBLE_EQ(p.march_3d.end_time, 1e-3);
+  EXPECT_DOUBLE_EQ(p.march_3d.newmark_gamma, 0.6);
+  EXPECT_TRUE(p.march_3d.geometric_stiffness);
+  EXPECT_TRUE(p.compare_march_with_rigid_beads);
+  EXPECT_FALSE(parse({"Prestress/model=3d", "Friction/law=coulomb"}).lifetime_3d); // off by default
+  const auto refused = [&](const std::vector<std::string>& o, const std::string& entry) {
+    try {
+      parse(o, lifetime);
+      ADD_FAILURE() << "accepted " << o.front();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(entry), std::string::npos) << e.what();
+    }
+  };
+  refused({"Prestress/3D/end supports=walls"}, "Prestress/3D/Lifetime/march");
+  refused({"Prestress/model=axisymmetric"}, "Prestress/3D/Lifetime/march");
+  refused({"Chain/number of beads=2"}, "Prestress/3D/Lifetime/march");
+  refused({"Prestress/3D/Lifetime/end time=1e-7"}, "Prestress/3D/Lifetime/end time");
+  refused({"Prestress/3D/Lifetime/end time=10"}, "Prestress/3D/Lifetime/end time");
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/newmark gamma=0.4"}, lifetime), InputError);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/time step=-1"}, lifetime), InputError);
+}
+
 } // namespace
 } // namespace airgrain::chain

@@ -129,6 +129,42 @@ double json_figure(const fs::path& file, const std::string& key) {
 }
 } // namespace
 
+// The 3D chain's own lifetime (Prestress/3D/Lifetime, docs/chain.md §8b): four beads at h = a/1.5
+// marched for 20 us write lifetime_3d.csv (one row per output, the prestress's overlap at t = 0)
+// and displacement_3d.png, run.json the march's and the rigid-bead chains' figures; the march is
+// refused between walls (exit 2, nothing written).
+TEST(ChainRun, ThreeDimensionalChainLifetimeMarch) {
+  const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_lifetime_test";
+  fs::remove_all(out);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
+  const std::string small = " --set \"Chain/number of beads=4\"" +
+                            std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
+                            " --set \"Prestress/3D/Lifetime/end time=2e-5\"";
+  ASSERT_EQ(run(scene + " --output " + out.string() + small), 0);
+  for (const char* f : {"lifetime_3d.csv", "displacement_3d.png", "run.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto rows = csv_rows(out / "lifetime_3d.csv");
+  ASSERT_EQ(rows.size(), 5u); // t = 0 and every 5 us
+  ASSERT_EQ(rows[0].size(), 1u + 3 * 4 + 4 * 3);
+  // the prestress keeps the overlap of the bead centres, within the compression of the clamped
+  // end bead's free hemisphere, which moves its centre (0.2 %)
+  EXPECT_NEAR(rows[0][1 + 3 * 4], 6.6e-8, 1e-2 * 6.6e-8);
+  EXPECT_DOUBLE_EQ(rows[4][0], 2e-5);
+  EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_steps"), 20);
+  EXPECT_NEAR(json_figure(out / "run.json", "3d_rotation_geometric_stiffness_over_virial"), 1.0,
+              1e-3);
+  EXPECT_GT(json_figure(out / "run.json", "3d_lifetime_rigid_free_wall_seconds"), 0);
+  // the prestress softens the chain against the air load (P-Delta), a little
+  const double amplification = json_figure(out / "run.json", "3d_lifetime_static_amplification");
+  EXPECT_GT(amplification, 1.0);
+  EXPECT_LT(amplification, 1.5);
+  EXPECT_EQ(run(scene + " --output " + out.string() + "_x" + small +
+                " --set \"Prestress/3D/end supports=walls\""),
+            2);
+  EXPECT_FALSE(fs::exists(out.string() + "_x/run.json"));
+  fs::remove_all(out);
+}
+
 // The 3D chain under the forces of the air flow across it (Air load/model = cross flow with
 // Prestress/model = 3d, docs/chain.md §8): the FE chain carries exactly the flow's per-bead
 // forces (bead_air_force.csv), and the middle bead of three is held by its two contacts (static

@@ -1,0 +1,156 @@
+// The lifetime march of the 3D Galerkin chain (vms_chain/chain_3d_dynamics.h): the initial-stress
+// matrix against the virial theorem, the mass and the Newmark march against the step response of
+// the one-degree-of-freedom oscillator (Clough & Penzien 1993, Sec. 4.2) and the static solve, and
+// the march at a time step far above the contact period.
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "tests/measured.h"
+#include "vms_chain/chain_3d.h"
+
+namespace airgrain::chain {
+namespace {
+
+using airgrain::testing::report_measured;
+
+TEST(Chain3dDynamics, NewmarkOverlapAndGrowthRate) {
+  EXPECT_DOUBLE_EQ(NewmarkCoefficients(0.5).beta, 0.25);
+  EXPECT_DOUBLE_EQ(NewmarkCoefficients(0.6).beta, 0.3025);
+  EXPECT_THROW(NewmarkCoefficients(0.4), std::invalid_argument);
+  // 3-4-5: centres 4 apart along x, displaced by (-1, 4): distance 5 = 2R
+  EXPECT_DOUBLE_EQ(bead_pair_overlap(2.5, 4, {-1, 4}), 0.0);
+  EXPECT_DOUBLE_EQ(bead_pair_overlap(2.5, 4, {0, 0}), 1.0);
+  std::vector<double> t, a;
+  for (int i = 0; i <= 20; ++i) {
+    t.push_back(1e-5 * i);
+    a.push_back(3e-12 * std::exp(4e4 * t.back()));
+  }
+  EXPECT_NEAR(exponential_growth_rate(t, a, 5e-5, 2e-4), 4e4, 1e-6 * 4e4);
+  EXPECT_EQ(exponential_growth_rate(t, a, 1.95e-4, 2e-4), 0.0); // fewer than 3 samples
+}
+
+Chain3dSettings three_beads() {
+  Chain3dSettings s;
+  s.n_beads = 3;
+  s.overlap = 2e-4 * 2 * s.radius; // the paper's overlap
+  s.cells_per_contact_radius = 1;  // h = a/1.5: coarse, the identities below hold at any h
+  return s;
+}
+
+// The prestress's geometric stiffness of a rigid rotation of the middle bead: K w = 0, and
+// w^T K_G w = int (sigma0_xx + sigma0_yy) dV = sum x . f (virial theorem, exact for the discrete
+// equilibrium: the linear field x is in the isoparametric FE space and the same quadrature
+// integrates both), = -(F_0 + F_1) R for two contacts at the poles, less the patch curvature
+// sum lambda r^2 / (2R) (< a^2 / (2 R^2) = 1e-4 relative here).
+TEST(Chain3dDynamics, GeometricStiffnessOfARotationIsTheVirialOfTheContactForces) {
+  const Chain3dSettings s = three_beads();
+  Chain3dModel m(s);
+  const Chain3dResult& r = m.solve_normal();
+  ASSERT_TRUE(r.converged);
+  const double f = r.contacts[0].normal_force + r.contacts[1].normal_force;
+  const double expected = -f * s.radius;
+  const double kg = m.rotation_stiffness(1, true);
+  const double k_elastic = m.rotation_stiffness(1, false);
+  std::printf("rigid rotation of bead 2: w^T K w %.3e, w^T (K + K_G) w %.6e N m, -F R %.6e N m\n",
+              k_elastic, kg, expected);
+  // K w: round-off of a matrix whose entries are E h ~ 1e5 N/m times R^2
+  EXPECT_LT(std::abs(k_elastic), 1e-6 * std::abs(expected));
+  report_measured("chain 3D march: rigid-rotation geometric stiffness / (-F R) - 1",
+                  kg / expected - 1, 0, 1e-3, "virial theorem");
+  EXPECT_NEAR(kg / expected, 1.0, 1e-3); // the patch curvature (above) and the CG tolerance
+}
+
+// The middle bead under a step load of its own (the end beads clamped, K alone): the FE's static
+// deflection u_s (solve_shift) sets the lateral stiffness k = F / u_s of a bead of mass m, and the
+// march must give the oscillator's step response u = u_s (1 - cos w t), w = sqrt(k / m): the first
+// peak 2 u_s at t = pi / w (gamma = 1/2, no dissipation), and with gamma = 0.6 it settles on u_s.
+TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
+  Chain3dSettings s = three_beads();
+  const double force = 1e-7; // [N] on the middle bead only (linear: the size does not matter)
+  s.bead_air_force = {0, force, 0};
+  Chain3dModel m(s);
+  const Chain3dResult pre = m.solve_normal();
+  ASSERT_TRUE(pre.converged);
+  const Chain3dResult stat = m.solve_shift(0.0);
+  ASSERT_TRUE(stat.converged);
+  ASSERT_EQ(stat.contacts[0].n_slip + stat.contacts[1].n_slip, 0u);
+  const double u_s = stat.centre_displacement[1][1] - pre.centre_displacement[1][1];
+  const double mass = s.density * 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
+  const double omega = std::sqrt(force / u_s / mass);
+  const double period = 2 * M_PI / omega;
+  Chain3dMarchSettings ms;
+  ms.newmark_gamma = 0.5;
+  ms.geometric_stiffness = false;
+  ms.time_step = period / 100;
+  ms.output_interval = ms.time_step;
+  ms.end_time = 0.75 * period;
+  const Chain3dMarchResult r = m.march(ms);
+  ASSERT_FALSE(r.linear_solver_failed);
+  // the march's own static solve with K is solve_shift's (nothing slips): the CG tolerance
+  ASSERT_TRUE(r.static_solved);
+  EXPECT_NEAR(r.static_deflection[1] / u_s, 1.0, 1e-6);
+  double peak = 0, t_peak = 0;
+  for (std::size_t i = 0; i < r.time.size(); ++i) {
+    const double u = r.centre_displacement[i][1][1] - pre.centre_displacement[1][1];
+    if (u > peak) peak = u, t_peak = r.time[i];
+  }
+  std::printf("u_s %.4e m, period %.4e s: peak %.4f u_s at %.4f pi/w; %u steps, %lu CG its, "
+              "%.1f s (setup %.1f s)\n",
+              u_s, period, peak / u_s, t_peak * omega / M_PI, r.steps, r.cg_iterations,
+              r.wall_seconds, r.setup_seconds);
+  // 3 %: the deforming contact zones and end beads add mass, the bead's own elastic modes (static
+  // amplitude ~ Delta p R / E, 1 % of u_s) ride on the response, and the peak is sampled at T/100
+  report_measured("chain 3D march: step response peak / (2 u_s) - 1", peak / (2 * u_s) - 1, 0, 0.03,
+                  "1-dof oscillator");
+  report_measured("chain 3D march: step response peak time / (pi/w) - 1", t_peak * omega / M_PI - 1,
+                  0, 0.03, "1-dof oscillator");
+  EXPECT_NEAR(peak / (2 * u_s), 1.0, 0.03);
+  EXPECT_NEAR(t_peak * omega / M_PI, 1.0, 0.03);
+
+  // the dissipative scheme settles on the static deflection; dt = T/8 (Newmark's damping ratio
+  // ~ (gamma - 1/2) w dt / 2 = 0.04) over 30 periods
+  ms.newmark_gamma = 0.6;
+  ms.time_step = period / 8;
+  ms.output_interval = 4 * period;
+  ms.end_time = 30 * period;
+  const Chain3dMarchResult settle = m.march(ms);
+  const double u_end = settle.centre_displacement.back()[1][1] - pre.centre_displacement[1][1];
+  std::printf("settled: %.5f u_s after %u steps\n", u_end / u_s, settle.steps);
+  EXPECT_NEAR(u_end / u_s, 1.0, 0.01); // e^(-0.04 w t) = e^-7.5 of the first swing left, + CG
+  EXPECT_FALSE(settle.breached);
+  EXPECT_FALSE(settle.yielded);
+
+  // hard case: dt = 20 periods of the contact mode (and 400 of the beads' elastic modes): the
+  // implicit march stays bounded by the undamped step response 2 u_s and settles on u_s
+  ms.time_step = 20 * period;
+  ms.output_interval = ms.time_step;
+  ms.end_time = 40 * ms.time_step;
+  const Chain3dMarchResult big = m.march(ms);
+  double largest = 0;
+  for (const auto& c : big.centre_displacement)
+    largest = std::max(largest, std::abs(c[1][1] - pre.centre_displacement[1][1]));
+  std::printf("dt = 20 T: largest %.4f u_s, last %.5f u_s\n", largest / u_s,
+              (big.centre_displacement.back()[1][1] - pre.centre_displacement[1][1]) / u_s);
+  EXPECT_LE(largest, 2 * u_s);
+  EXPECT_NEAR((big.centre_displacement.back()[1][1] - pre.centre_displacement[1][1]) / u_s, 1.0,
+              0.01);
+}
+
+TEST(Chain3dDynamics, RefusesWhatItCannotMarch) {
+  Chain3dSettings s = three_beads();
+  Chain3dModel m(s);
+  EXPECT_THROW(m.march(Chain3dMarchSettings{}), std::logic_error); // before solve_normal
+  m.solve_normal();
+  Chain3dMarchSettings bad;
+  bad.time_step = 0;
+  EXPECT_THROW(m.march(bad), std::invalid_argument);
+  bad = Chain3dMarchSettings{};
+  bad.newmark_gamma = 0.3;
+  EXPECT_THROW(m.march(bad), std::invalid_argument);
+}
+
+} // namespace
+} // namespace airgrain::chain

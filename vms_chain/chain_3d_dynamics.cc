@@ -1,0 +1,33 @@
+#include "vms_chain/chain_3d_dynamics.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace airgrain::chain {
+
+NewmarkCoefficients::NewmarkCoefficients(double g) : gamma(g), beta(0.25 * (g + 0.5) * (g + 0.5)) {
+  if (!(g >= 0.5) || !(g <= 1)) throw std::invalid_argument("Newmark: gamma must be in [0.5, 1]");
+}
+
+double bead_pair_overlap(double radius, double spacing, const std::array<double, 2>& du) {
+  return 2 * radius - std::hypot(spacing + du[0], du[1]);
+}
+
+double exponential_growth_rate(const std::vector<double>& t, const std::vector<double>& amplitude,
+                               double t_from, double t_to) {
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (std::size_t i = 0; i < t.size() && i < amplitude.size(); ++i) {
+    if (t[i] < t_from || t[i] > t_to || !(amplitude[i] > 0)) continue;
+    const double y = std::log(amplitude[i]);
+    n += 1;
+    st += t[i];
+    sy += y;
+    stt += t[i] * t[i];
+    sty += t[i] * y;
+  }
+  if (n < 3) return 0;
+  const double d = n * stt - st * st;
+  return d > 0 ? (n * sty - st * sy) / d : 0.0;
+}
+
+} // namespace airgrain::chain

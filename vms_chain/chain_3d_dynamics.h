@@ -1,0 +1,103 @@
+#pragma once
+// The lifetime of the 3D Galerkin chain (issue #6 deliverables 3 and 5; docs/chain.md Sec. 8b):
+// the linearized elastodynamics of the prestressed chain, Chain3dModel::march.
+//
+// The unknown is the displacement w from the prestressed state u0 (Chain3dModel::solve_normal):
+//   M w'' + (K + K_G) w = f_air   (the air load switched on at t = 0, w(0) = w'(0) = 0)
+// - K: the small-strain elasticity of the prestress;
+// - K_G: the initial-stress (geometric) stiffness of the prestress sigma0 = sigma(u0),
+//     K_G,ij = int grad phi_i . sigma0 grad phi_j dV  (components c_i = c_j; Bathe 1996 Sec. 6.2,
+//   the updated-Lagrangian linearization about a stressed state). It is the work of the
+//   prestress on the quadratic part of the Green strain: the P-Delta effect by which the
+//   compressed chain may buckle, and the term by which the rolling moment of a contact is taken
+//   about the deformed configuration (docs/chain.md Sec. 8, rolling);
+// - M: the consistent mass, rho phi_i . phi_j;
+// - the contacts: the prestress's active set frozen. Every node pair in contact at the prestress
+//   is tied (all components) for the increment, the pairs apart stay free. Valid while no pair
+//   opens or slips; the march reports the linear contact forces, and where they would not hold
+//   (|T| > mu F_n at a contact: `yielded`).
+// Time stepping: Newmark with gamma >= 1/2 and beta = (gamma + 1/2)^2 / 4, unconditionally stable
+// and, for gamma > 1/2, dissipative for the elastic waves that dt does not resolve (Hughes 1987
+// Sec. 9.1.1); the effective matrix K + K_G + M / (beta dt^2) is constant, one AMG hierarchy
+// serves every step (CG, it is positive definite while dt < 2 beta^(-1/2) / lambda for a growth
+// rate lambda).
+// The breach: from the bead centres (the Hertz 'distant points'), the overlap of contact k is
+//   delta_k(t) = 2R - | c_{k+1} - c_k |,  c = the displaced centre (x, y),
+// with the exact distance, so the lengthening of the links as the chain zig-zags enters (the
+// forces of the linear model do not see it); t_chain is the first time a delta_k reaches 0,
+// linearly interpolated between steps.
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace airgrain::chain {
+
+struct Chain3dMarchSettings {
+  double time_step = 1e-6;         // dt [s]
+  double end_time = 1e-3;          // [s]
+  double output_interval = 1e-5;   // [s] (a multiple of dt is used)
+  double newmark_gamma = 0.6;      // >= 1/2; beta = (gamma + 1/2)^2 / 4
+  bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
+  bool stop_at_breach = true;
+  double after_breach = 0; // [s] marched past the breach
+  // called after every step with the step number and its time (a terminal's progress display)
+  std::function<void(unsigned step, double time)> progress;
+};
+
+struct Chain3dMarchResult {
+  std::vector<double> time; // output times [s], 0 first
+  // [output][bead]: the centre displacement (x, y) from the undeformed bead (prestress included)
+  // [m] and the rotation about z at the centre [rad]
+  std::vector<std::vector<std::array<double, 2>>> centre_displacement;
+  std::vector<std::vector<double>> centre_rotation;
+  // [output][contact]: the overlap from the centres [m] (header), the linear model's normal and
+  // tangential (along y, on bead k+1) contact forces, both halves [N]
+  std::vector<std::vector<double>> overlap, normal_force, tangential_force;
+  // [output][contact]: the rolling moment about z of the contact forces on bead k+1 about the
+  // contact centre, reference configuration (Contact3dResult::rolling_moment) [N m]
+  std::vector<std::vector<double>> rolling_moment;
+  bool breached = false;
+  double chain_lifetime = -1; // t_chain [s]
+  int breach_contact = -1;
+  bool yielded = false;   // |T| > mu F_n at a contact (the linear forces; mu = the friction)
+  double yield_time = -1; // [s]
+  int yield_contact = -1;
+  double max_friction_ratio = 0; // the largest |T| / (mu F_n) over contacts and steps
+  // Where the frozen active set stops being the contact: the largest share of a contact's
+  // prestress force that its tied pairs carry in tension, and the largest rolling moment over
+  // the lift-off moment a F_n / 3 of the tilted flat punch (Johnson 1985 Sec. 5.2; the cap of
+  // the rigid-bead chain's elastic patch), with the first time it reaches 1
+  double max_tension_fraction = 0, max_rolling_moment_ratio = 0;
+  double liftoff_time = -1; // [s]
+  int liftoff_contact = -1;
+  // the static response to the air load with the march's stiffness: the y deflection of every
+  // bead centre from the prestress [m]; static_solved is false where CG failed (K + K_G not
+  // positive definite: the prestress beyond the chain's buckling load)
+  bool static_solved = false;
+  std::vector<double> static_deflection;
+  // the exponential growth rate of the largest bead |u_y - u_y(prestress)|, a least-squares fit
+  // of its logarithm over the second half of the march (up to the breach) [1/s]; <= 0: no growth
+  double growth_rate = 0;
+  unsigned steps = 0;
+  unsigned long cg_iterations = 0;
+  bool linear_solver_failed = false;
+  double setup_seconds = 0; // the matrices, the AMG hierarchies and the static response
+  double wall_seconds = 0;  // the whole march
+};
+
+// Newmark's coefficients: beta = (gamma + 1/2)^2 / 4 (throws for gamma < 1/2).
+struct NewmarkCoefficients {
+  double gamma = 0.5, beta = 0.25;
+  explicit NewmarkCoefficients(double gamma);
+};
+
+// The overlap of two beads of radius R whose centres are `spacing` apart along x, displaced by
+// du = (du_x, du_y) relative to each other: 2R - |(spacing + du_x, du_y)| [m].
+double bead_pair_overlap(double radius, double spacing, const std::array<double, 2>& du);
+
+// The slope of ln(amplitude) against t by least squares over the samples with t in
+// [t_from, t_to] and amplitude > 0 [1/s]; 0 with fewer than 3 such samples.
+double exponential_growth_rate(const std::vector<double>& t, const std::vector<double>& amplitude,
+                               double t_from, double t_to);
+
+} // namespace airgrain::chain
