@@ -287,6 +287,7 @@ struct Chain3dModel::Impl {
       owned = owned_per_rank.at(rank);
     } else
       owned = complete_index_set(dof.n_dofs());
+    make_hanging_vertices_consistent();
     res.n_dofs = dof.n_dofs();
     res.n_cells = tria.n_active_cells();
     res.contact_cell_size = std::numeric_limits<double>::max();
@@ -317,6 +318,41 @@ struct Chain3dModel::Impl {
       }
     }
     built = true;
+  }
+
+  // Q1 on the curved bead surface: a hanging vertex was placed on the sphere (its manifold), while
+  // its displacement is constrained to the weighted average of its parents' (the hanging-node
+  // constraint). A rigid rotation, linear in the position, is then not in the constrained FE
+  // space: rotating a bead strains the cells at every hanging surface vertex by about
+  // theta h / (8 R) (the sagitta of the parent edge over its length), a spurious rotational
+  // spring of each bead to the ground some 1e3 times the contacts' rolling stiffness (measured
+  // on seven beads). Each hanging vertex is therefore moved to the same weighted average of its
+  // masters' positions (at most the sagitta h^2 / (8 R) inward, 0.7 % of the overlap for the
+  // contact cells at h = a/3); the constrained space then holds every rigid motion exactly
+  // (isoparametric Q1). Q2 (MappingQ2 from the manifold) is left as it is.
+  void make_hanging_vertices_consistent() {
+    if (s.degree != 1) return;
+    AffineConstraints<double> hanging;
+    DoFTools::make_hanging_node_constraints(dof, hanging);
+    hanging.close();
+    const unsigned invalid = numbers::invalid_unsigned_int;
+    std::vector<unsigned> vertex_of(dof.n_dofs(), invalid);
+    for (const auto& cell : dof.active_cell_iterators())
+      for (const unsigned v : cell->vertex_indices())
+        vertex_of[cell->vertex_dof_index(v, 0)] = cell->vertex_index(v);
+    const std::vector<Point<3>>& old_vertices = tria.get_vertices();
+    std::map<unsigned, Point<3>> moved;
+    for (types::global_dof_index d = 0; d < dof.n_dofs(); ++d) {
+      if (vertex_of[d] == invalid || !hanging.is_constrained(d)) continue;
+      Point<3> p;
+      for (const auto& [master, weight] : *hanging.get_constraint_entries(d))
+        p += weight * old_vertices.at(vertex_of.at(master));
+      moved[vertex_of[d]] = p;
+    }
+    for (const auto& cell : tria.active_cell_iterators())
+      for (const unsigned v : cell->vertex_indices())
+        if (const auto it = moved.find(cell->vertex_index(v)); it != moved.end())
+          cell->vertex(v) = it->second;
   }
 
   // bead_pressure[k] = F_k / A_k, A_k = int -n_y dA over bead k's lower half (both halves of the
@@ -1065,6 +1101,11 @@ struct Chain3dModel::Impl {
         if (component_of(d) == 0) w(d) = -p[1];
         if (component_of(d) == 1) w(d) = p[0] - centre(k);
       }
+    // the rigid rotation as the constrained FE space holds it (hanging vertices interpolated)
+    AffineConstraints<double> base;
+    base_constraints(base, 0.0);
+    base.close();
+    base.distribute(w);
     kk.vmult(kw, w);
     return 2 * (w * kw);
   }

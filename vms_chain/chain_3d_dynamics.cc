@@ -1,5 +1,6 @@
 #include "vms_chain/chain_3d_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,10 +16,11 @@ double bead_pair_overlap(double radius, double spacing, const std::array<double,
 
 double exponential_growth_rate(const std::vector<double>& t, const std::vector<double>& amplitude,
                                double t_from, double t_to) {
-  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0, envelope = 0;
   for (std::size_t i = 0; i < t.size() && i < amplitude.size(); ++i) {
-    if (t[i] < t_from || t[i] > t_to || !(amplitude[i] > 0)) continue;
-    const double y = std::log(amplitude[i]);
+    envelope = std::max(envelope, amplitude[i]);
+    if (t[i] < t_from || t[i] > t_to || !(envelope > 0)) continue;
+    const double y = std::log(envelope);
     n += 1;
     st += t[i];
     sy += y;

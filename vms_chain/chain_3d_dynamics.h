@@ -75,8 +75,9 @@ struct Chain3dMarchResult {
   // positive definite: the prestress beyond the chain's buckling load)
   bool static_solved = false;
   std::vector<double> static_deflection;
-  // the exponential growth rate of the largest bead |u_y - u_y(prestress)|, a least-squares fit
-  // of its logarithm over the second half of the march (up to the breach) [1/s]; <= 0: no growth
+  // the exponential growth rate of the largest bead |u_y - u_y(prestress)|: a least-squares fit
+  // of the logarithm of its envelope over the second half of the march (up to the breach) [1/s];
+  // about 0 for a bounded oscillation
   double growth_rate = 0;
   unsigned steps = 0;
   unsigned long cg_iterations = 0;
@@ -95,8 +96,9 @@ struct NewmarkCoefficients {
 // du = (du_x, du_y) relative to each other: 2R - |(spacing + du_x, du_y)| [m].
 double bead_pair_overlap(double radius, double spacing, const std::array<double, 2>& du);
 
-// The slope of ln(amplitude) against t by least squares over the samples with t in
-// [t_from, t_to] and amplitude > 0 [1/s]; 0 with fewer than 3 such samples.
+// The slope of ln(envelope) against t by least squares over the samples with t in [t_from, t_to],
+// the envelope being the running maximum of the amplitude from the first sample (so that a
+// bounded oscillation gives ~0 once its peak is reached) [1/s]; 0 with fewer than 3 samples.
 double exponential_growth_rate(const std::vector<double>& t, const std::vector<double>& amplitude,
                                double t_from, double t_to);
 

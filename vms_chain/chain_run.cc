@@ -722,23 +722,46 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
       HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio);
   d.modulus_scale = pre.contacts[mid].normal_force / pair.force(s.overlap);
   d.lock_rotation = false;
-  for (const bool patch : {false, true}) {
+  // rotation free; the elastic patch with its lift-off cap; the elastic patch without the cap (a
+  // patch pinned to the material, as the FE's tied pairs)
+  struct Variant {
+    const char* tag;
+    const char* name;
+    bool springs;
+    double cap;
+  };
+  for (const Variant& v :
+       {Variant{"3d_lifetime_rigid_free", "rotation free", false, 0.0},
+        Variant{"3d_lifetime_rigid_elastic_patch", "elastic patch", true,
+                d.rolling_limit_coefficient},
+        Variant{"3d_lifetime_rigid_pinned_patch", "elastic patch, no cap", true, 0.0}}) {
     ChainDynamicsSettings e = d;
-    e.rolling_springs = patch;
+    e.rolling_springs = v.springs;
+    e.rolling_limit_coefficient = v.cap;
     check_time_step(p_, e);
     ChainDynamicsResult dr;
     {
       auto sc = timers_.scope(t_rigid);
       dr = run_chain_dynamics(e);
     }
-    const std::string tag = patch ? "3d_lifetime_rigid_elastic_patch" : "3d_lifetime_rigid_free";
+    // the growth rate of the largest |u_y| over the second half of the march, as the FE's
+    std::vector<double> amplitude;
+    for (const auto& row : dr.displacement) {
+      double a = 0;
+      for (const Vec3& u : row) a = std::max(a, std::abs(u.y));
+      amplitude.push_back(a);
+    }
+    const double t_end = dr.breached ? dr.chain_lifetime : (dr.time.empty() ? 0.0 : dr.time.back());
+    const double growth = exponential_growth_rate(dr.time, amplitude, 0.5 * t_end, t_end);
+    const std::string tag = v.tag;
     figure(tag + "_chain_lifetime_s", dr.breached ? dr.chain_lifetime : -1.0);
+    figure(tag + "_growth_rate_per_s", growth);
     figure(tag + "_wall_seconds", dr.wall_seconds);
     if (!cl_.quiet)
-      std::cerr << "rigid beads (" << (patch ? "elastic patch" : "rotation free") << "): "
+      std::cerr << "rigid beads (" << v.name << "): "
                 << (dr.breached ? "t_chain = " + num(dr.chain_lifetime) + " s"
                                 : std::string("no breach"))
-                << " (" << num(dr.wall_seconds) << " s)\n";
+                << ", growth rate " << num(growth) << " 1/s (" << num(dr.wall_seconds) << " s)\n";
   }
   return exit_done;
 }

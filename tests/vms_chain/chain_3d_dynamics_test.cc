@@ -30,6 +30,10 @@ TEST(Chain3dDynamics, NewmarkOverlapAndGrowthRate) {
   }
   EXPECT_NEAR(exponential_growth_rate(t, a, 5e-5, 2e-4), 4e4, 1e-6 * 4e4);
   EXPECT_EQ(exponential_growth_rate(t, a, 1.95e-4, 2e-4), 0.0); // fewer than 3 samples
+  // a bounded oscillation: the envelope stops growing at its first peak
+  std::vector<double> osc;
+  for (const double ti : t) osc.push_back(1 - std::cos(2 * M_PI * ti / 4e-5));
+  EXPECT_NEAR(exponential_growth_rate(t, osc, 5e-5, 2e-4), 0.0, 1e-6); // round-off
 }
 
 Chain3dSettings three_beads() {
@@ -56,7 +60,10 @@ TEST(Chain3dDynamics, GeometricStiffnessOfARotationIsTheVirialOfTheContactForces
   const double k_elastic = m.rotation_stiffness(1, false);
   std::printf("rigid rotation of bead 2: w^T K w %.3e, w^T (K + K_G) w %.6e N m, -F R %.6e N m\n",
               k_elastic, kg, expected);
-  // K w: round-off of a matrix whose entries are E h ~ 1e5 N/m times R^2
+  // K w = 0 for the rigid rotation as the constrained space holds it (hanging vertices
+  // interpolated): round-off of a matrix whose entries are E h ~ 1e5 N/m, times R^2. With the
+  // hanging surface vertices left on the sphere it was 7.9e-4 N m (370 F R): a spurious rotational
+  // spring of every bead (vms_chain/chain_3d.cc, make_hanging_vertices_consistent)
   EXPECT_LT(std::abs(k_elastic), 1e-6 * std::abs(expected));
   report_measured("chain 3D march: rigid-rotation geometric stiffness / (-F R) - 1",
                   kg / expected - 1, 0, 1e-3, "virial theorem");
