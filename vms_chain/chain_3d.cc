@@ -1159,6 +1159,7 @@ struct Chain3dModel::Impl {
         cg_static.solve(kc, w_static, fc, amg_static);
         c.distribute(w_static);
         out.static_solved = true;
+        out.static_load_work = 2 * (fc * w_static);
         for (const auto& ctr : centres_of(w_static)) out.static_deflection.push_back(ctr[1]);
       } catch (const SolverControl::NoConvergence&) {
         out.static_solved = false;

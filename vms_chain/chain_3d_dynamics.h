@@ -70,11 +70,15 @@ struct Chain3dMarchResult {
   double max_tension_fraction = 0, max_rolling_moment_ratio = 0;
   double liftoff_time = -1; // [s]
   int liftoff_contact = -1;
-  // the static response to the air load with the march's stiffness: the y deflection of every
-  // bead centre from the prestress [m]; static_solved is false where CG failed (K + K_G not
-  // positive definite: the prestress beyond the chain's buckling load)
+  // the static response w_s to the air load f with the march's stiffness: the y deflection of
+  // every bead centre from the prestress [m], and the load's work f . w_s (both halves) [J].
+  // K + K_G is positive definite only if CG converged and f . w_s > 0; CG may also converge on
+  // an indefinite K + K_G (the prestress beyond the buckling load of a mode the load excites),
+  // and then f . w_s <= 0 can tell it
   bool static_solved = false;
+  double static_load_work = 0;
   std::vector<double> static_deflection;
+  bool static_positive_definite() const { return static_solved && static_load_work > 0; }
   // the exponential growth rate of the largest bead |u_y - u_y(prestress)|: a least-squares fit
   // of the logarithm of its envelope over the second half of the march (up to the breach) [1/s];
   // about 0 for a bounded oscillation

@@ -683,7 +683,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
     figure("3d_lifetime_static_deflection_middle_m", r.static_deflection[mid]);
     figure("3d_lifetime_static_amplification", a);
   }
-  figure("3d_lifetime_static_positive_definite", r.static_solved ? 1.0 : 0.0);
+  figure("3d_lifetime_static_load_work_J", r.static_load_work);
+  figure("3d_lifetime_static_positive_definite", r.static_positive_definite() ? 1.0 : 0.0);
   figure("3d_lifetime_time_step_s", p_.march_3d.time_step);
   figure("3d_lifetime_steps", r.steps);
   figure("3d_lifetime_cg_iterations_per_step", r.steps ? double(r.cg_iterations) / r.steps : 0.0);

@@ -10,6 +10,8 @@
 
 #include "tests/measured.h"
 #include "vms_chain/chain_3d.h"
+#include "vms_chain/chain_dynamics.h"
+#include "vms_chain/hertz.h"
 
 namespace airgrain::chain {
 namespace {
@@ -144,6 +146,78 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
   EXPECT_LE(largest, 2 * u_s);
   EXPECT_NEAR((big.centre_displacement.back()[1][1] - pre.centre_displacement[1][1]) / u_s, 1.0,
               0.01);
+}
+
+// Seven beads (the five inner ones free) at 20 Pa: the FE chain buckles under its own prestress
+// and breaks as the same chain of rigid beads with free rotation does (granular/ DEM, the inner
+// beads between two fixed beads; docs/chain.md Sec. 8b). The patches' elastic rolling stiffness
+// k_r = (4/3) E* a^3 = F R* is cancelled by the prestress's geometric stiffness (the
+// deformed-configuration moment, Sec. 8), so what is left is the rigid-bead mechanism. Without
+// K_G the same FE chain stays bounded over the same time (K_G is what makes it break).
+TEST(Chain3dDynamics, SevenBeadChainBreaksAsRigidBeadsWithFreeRotation) {
+  Chain3dSettings s = three_beads();
+  s.n_beads = 7;
+  s.air_pressure = 20;
+  Chain3dModel m(s);
+  const Chain3dResult& pre = m.solve_normal();
+  ASSERT_TRUE(pre.converged);
+  const double f_fe = pre.contacts[3].normal_force;
+  Chain3dMarchSettings ms;
+  ms.time_step = 2e-6;
+  ms.end_time = 6e-4;
+  ms.output_interval = 1e-5;
+  const Chain3dMarchResult fe = m.march(ms);
+  ASSERT_FALSE(fe.linear_solver_failed);
+
+  ChainDynamicsSettings d;
+  d.n_beads = 5;
+  d.supports = EndSupport::fixed_beads;
+  d.diameter = 2 * s.radius;
+  d.overlap = s.overlap;
+  d.pressure_difference = s.air_pressure;
+  d.end_time = ms.end_time;
+  d.modulus_scale =
+      f_fe /
+      HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio).force(s.overlap);
+  const ChainDynamicsResult rigid = run_chain_dynamics(d);
+  std::vector<double> amplitude;
+  for (const auto& row : rigid.displacement) {
+    double a = 0;
+    for (const Vec3& u : row) a = std::max(a, std::abs(u.y));
+    amplitude.push_back(a);
+  }
+  const double rigid_growth = exponential_growth_rate(
+      rigid.time, amplitude, 0.5 * rigid.chain_lifetime, rigid.chain_lifetime);
+  std::printf("FE: t_chain %.4e s (contact %d), growth %.1f 1/s, lift-off at %.3e s, %u steps, "
+              "%.1f s; rigid beads: t_chain %.4e s, growth %.1f 1/s\n",
+              fe.chain_lifetime, fe.breach_contact, fe.growth_rate, fe.liftoff_time, fe.steps,
+              fe.wall_seconds, rigid.chain_lifetime, rigid_growth);
+  ASSERT_TRUE(fe.breached);
+  ASSERT_TRUE(rigid.breached);
+  // 5 %: what is left of the patches' rolling stiffness at this coarse mesh (the
+  // deformed-configuration moment is 24 % of the reference one at h = a/1.5, 0.5 % at a/3), the
+  // beads' and contacts' elastic compliance, and dt = 2 us against 1/lambda = 74 us
+  report_measured("chain 3D march: FE growth rate / rigid beads' (free rotation) - 1",
+                  fe.growth_rate / rigid_growth - 1, 0, 0.05, "granular/ DEM, same chain");
+  EXPECT_NEAR(fe.growth_rate / rigid_growth, 1.0, 0.05);
+  // t_chain = ln(breach / seed) / lambda: the same lambda, and seeds (the air load's first
+  // response) that differ with the elastic compliance: 15 %
+  report_measured("chain 3D march: FE t_chain / rigid beads' (free rotation) - 1",
+                  fe.chain_lifetime / rigid.chain_lifetime - 1, 0, 0.15,
+                  "granular/ DEM, same chain");
+  EXPECT_NEAR(fe.chain_lifetime / rigid.chain_lifetime, 1.0, 0.15);
+  // the frozen active set ends where the first patch lifts off, before the breach
+  EXPECT_GT(fe.liftoff_time, 0.0);
+  EXPECT_LT(fe.liftoff_time, fe.chain_lifetime);
+
+  ms.geometric_stiffness = false;
+  ms.end_time = fe.chain_lifetime;
+  const Chain3dMarchResult linear = m.march(ms);
+  std::printf("without K_G: breached %d, largest rolling moment / lift-off %.3f, growth %.1f 1/s\n",
+              int(linear.breached), linear.max_rolling_moment_ratio, linear.growth_rate);
+  EXPECT_FALSE(linear.breached);
+  EXPECT_GT(linear.static_load_work, 0.0);     // K is positive definite
+  EXPECT_FALSE(fe.static_positive_definite()); // K + K_G is not: the bow is past its buckling load
 }
 
 TEST(Chain3dDynamics, RefusesWhatItCannotMarch) {
