@@ -149,12 +149,14 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
 }
 
 // Seven beads (the five inner ones free) at 20 Pa: the FE chain buckles under its own prestress
-// and breaks as the same chain of rigid beads with free rotation does (granular/ DEM, the inner
-// beads between two fixed beads; docs/chain.md Sec. 8b). The patches' elastic rolling stiffness
-// k_r = (4/3) E* a^3 = F R* is cancelled by the prestress's geometric stiffness (the
-// deformed-configuration moment, Sec. 8), so what is left is the rigid-bead mechanism. Without
+// (docs/chain.md Sec. 8b). Its bounds are the same chain of rigid beads in granular/ DEM (the
+// inner beads between two fixed beads): with free rotation (no rolling resistance: the patches'
+// elastic rolling stiffness k_r = (4/3) E* a^3 = F R* wholly cancelled by the prestress's
+// geometric stiffness, as the deformed-configuration moment of Sec. 8 says) and with the pinned
+// elastic patch (k_r, no cap: none of it cancelled). The FE growth rate must lie between them;
+// at h = a/1.5 it is within 1.1 % of free rotation (at h = a/3: 13 % below it, Sec. 8b). Without
 // K_G the same FE chain stays bounded over the same time (K_G is what makes it break).
-TEST(Chain3dDynamics, SevenBeadChainBreaksAsRigidBeadsWithFreeRotation) {
+TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch) {
   Chain3dSettings s = three_beads();
   s.n_beads = 7;
   s.air_pressure = 20;
@@ -175,37 +177,45 @@ TEST(Chain3dDynamics, SevenBeadChainBreaksAsRigidBeadsWithFreeRotation) {
   d.diameter = 2 * s.radius;
   d.overlap = s.overlap;
   d.pressure_difference = s.air_pressure;
-  d.end_time = ms.end_time;
+  d.end_time = 1e-3;
   d.modulus_scale =
       f_fe /
       HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio).force(s.overlap);
-  const ChainDynamicsResult rigid = run_chain_dynamics(d);
-  std::vector<double> amplitude;
-  for (const auto& row : rigid.displacement) {
-    double a = 0;
-    for (const Vec3& u : row) a = std::max(a, std::abs(u.y));
-    amplitude.push_back(a);
-  }
-  const double rigid_growth = exponential_growth_rate(
-      rigid.time, amplitude, 0.5 * rigid.chain_lifetime, rigid.chain_lifetime);
+  struct Rigid {
+    double t_chain, growth;
+  };
+  const auto rigid = [&](bool pinned_patch) {
+    ChainDynamicsSettings e = d;
+    e.rolling_springs = pinned_patch;
+    e.rolling_limit_coefficient = 0; // no cap
+    const ChainDynamicsResult r = run_chain_dynamics(e);
+    EXPECT_TRUE(r.breached);
+    std::vector<double> amplitude;
+    for (const auto& row : r.displacement) {
+      double a = 0;
+      for (const Vec3& u : row) a = std::max(a, std::abs(u.y));
+      amplitude.push_back(a);
+    }
+    return Rigid{
+        r.chain_lifetime,
+        exponential_growth_rate(r.time, amplitude, 0.5 * r.chain_lifetime, r.chain_lifetime)};
+  };
+  const Rigid free = rigid(false), pinned = rigid(true);
   std::printf("FE: t_chain %.4e s (contact %d), growth %.1f 1/s, lift-off at %.3e s, %u steps, "
-              "%.1f s; rigid beads: t_chain %.4e s, growth %.1f 1/s\n",
+              "%.1f s; rigid beads, free rotation: t_chain %.4e s, growth %.1f 1/s; pinned "
+              "patch: %.4e s, %.1f 1/s\n",
               fe.chain_lifetime, fe.breach_contact, fe.growth_rate, fe.liftoff_time, fe.steps,
-              fe.wall_seconds, rigid.chain_lifetime, rigid_growth);
+              fe.wall_seconds, free.t_chain, free.growth, pinned.t_chain, pinned.growth);
   ASSERT_TRUE(fe.breached);
-  ASSERT_TRUE(rigid.breached);
-  // 5 %: what is left of the patches' rolling stiffness at this coarse mesh (the
-  // deformed-configuration moment is 24 % of the reference one at h = a/1.5, 0.5 % at a/3), the
-  // beads' and contacts' elastic compliance, and dt = 2 us against 1/lambda = 74 us
-  report_measured("chain 3D march: FE growth rate / rigid beads' (free rotation) - 1",
-                  fe.growth_rate / rigid_growth - 1, 0, 0.05, "granular/ DEM, same chain");
-  EXPECT_NEAR(fe.growth_rate / rigid_growth, 1.0, 0.05);
-  // t_chain = ln(breach / seed) / lambda: the same lambda, and seeds (the air load's first
-  // response) that differ with the elastic compliance: 15 %
-  report_measured("chain 3D march: FE t_chain / rigid beads' (free rotation) - 1",
-                  fe.chain_lifetime / rigid.chain_lifetime - 1, 0, 0.15,
-                  "granular/ DEM, same chain");
-  EXPECT_NEAR(fe.chain_lifetime / rigid.chain_lifetime, 1.0, 0.15);
+  report_measured("chain 3D march: FE growth rate / rigid beads' (free rotation) - 1 (h = a/1.5)",
+                  fe.growth_rate / free.growth - 1, 0, 0.05, "granular/ DEM, same chain");
+  report_measured("chain 3D march: FE t_chain / rigid beads' (free rotation) - 1 (h = a/1.5)",
+                  fe.chain_lifetime / free.t_chain - 1, 0, 0.15, "granular/ DEM, same chain");
+  // 5 %: the beads' and contacts' elastic compliance and dt = 2 us against 1/lambda = 74 us
+  EXPECT_LT(fe.growth_rate, 1.05 * free.growth);
+  EXPECT_GT(fe.growth_rate, 0.95 * pinned.growth);
+  EXPECT_GT(fe.chain_lifetime, 0.95 * free.t_chain);
+  EXPECT_LT(fe.chain_lifetime, 1.05 * pinned.t_chain);
   // the frozen active set ends where the first patch lifts off, before the breach
   EXPECT_GT(fe.liftoff_time, 0.0);
   EXPECT_LT(fe.liftoff_time, fe.chain_lifetime);
@@ -216,8 +226,8 @@ TEST(Chain3dDynamics, SevenBeadChainBreaksAsRigidBeadsWithFreeRotation) {
   std::printf("without K_G: breached %d, largest rolling moment / lift-off %.3f, growth %.1f 1/s\n",
               int(linear.breached), linear.max_rolling_moment_ratio, linear.growth_rate);
   EXPECT_FALSE(linear.breached);
-  EXPECT_GT(linear.static_load_work, 0.0);     // K is positive definite
-  EXPECT_FALSE(fe.static_positive_definite()); // K + K_G is not: the bow is past its buckling load
+  EXPECT_TRUE(linear.static_positive_definite()); // K is positive definite
+  EXPECT_FALSE(fe.static_positive_definite());    // K + K_G is not: the bow is past buckling
 }
 
 TEST(Chain3dDynamics, RefusesWhatItCannotMarch) {
