@@ -324,12 +324,12 @@ struct Chain3dModel::Impl {
   // its displacement is constrained to the weighted average of its parents' (the hanging-node
   // constraint). A rigid rotation, linear in the position, is then not in the constrained FE
   // space: rotating a bead strains the cells at every hanging surface vertex by about
-  // theta h / (8 R) (the sagitta of the parent edge over its length), a spurious rotational
-  // spring of each bead to the ground some 1e3 times the contacts' rolling stiffness (measured
-  // on seven beads). Each hanging vertex is therefore moved to the same weighted average of its
-  // masters' positions (at most the sagitta h^2 / (8 R) inward, 0.7 % of the overlap for the
-  // contact cells at h = a/3); the constrained space then holds every rigid motion exactly
-  // (isoparametric Q1). Q2 (MappingQ2 from the manifold) is left as it is.
+  // theta h / (8 R) (the sagitta of the parent edge over its length): a spurious rotational
+  // spring of each bead to the ground, 190 times the contacts' rolling stiffness on the 11-bead
+  // chain at h = a/3 (docs/chain.md Sec. 8b). Each hanging vertex is therefore moved to the same
+  // weighted average of its masters' positions (at most the sagitta h^2 / (8 R) inward; the
+  // contact pairs have no hanging nodes); the constrained space then holds every rigid motion
+  // exactly (isoparametric Q1). Q2 (MappingQ2 from the manifold) is left as it is.
   void make_hanging_vertices_consistent() {
     if (s.degree != 1) return;
     AffineConstraints<double> hanging;

@@ -252,7 +252,8 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "ends as 3D/end supports says, the air load Delta p on the lower half "
                     "of every bead (with Air load/model = cross flow: the pressure there whose "
                     "net force is the flow's force on that bead), and the fine-against-coarse "
-                    "stiffness of two beads (no breakage stage)");
+                    "stiffness of two beads (no rigid-bead breakage stage: 3D/Lifetime marches "
+                    "the 3D chain itself)");
   prm.enter_subsection("3D");
   prm.declare_entry("end supports", "clamped", Patterns::Selection("clamped|walls"),
                     "clamped: the outer hemispheres of the two end beads held fixed; walls: two "

@@ -588,14 +588,10 @@ int ChainRun::run_accuracy_study() {
   return exit_done;
 }
 
-// The 3D chain (Prestress/model = 3d): the prestress of the N beads with Coulomb friction, the air
-// load Delta p on the lower half of every bead from that state, per-contact figures, VTU and the
-// pictures on the plane through the axis; then two beads at the same resolution for the FE normal
-// and tangential contact stiffness against the Hertz-Mindlin laws of granular/.
 // The 3D chain's own lifetime (Prestress/3D/Lifetime, vms_chain/chain_3d_dynamics.h): the march
 // from the prestress under the chain's air load, its outputs and figures, and beside it the same
 // chain of rigid beads in granular/'s DEM (the N - 2 inner beads between two fixed beads: the
-// clamped end beads of the FE chain), rotation free and with the elastic patch.
+// clamped end beads of the FE chain), rotation free and with the elastic patch, capped and not.
 int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
                               const Chain3dResult& pre, const Chain3dResult& air) {
   const int t_march = timers_.add("lifetime 3d", TimerTable::Kind::effect,
@@ -767,6 +763,11 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   return exit_done;
 }
 
+// The 3D chain (Prestress/model = 3d): the prestress of the N beads with Coulomb friction, the air
+// load Delta p on the lower half of every bead from that state, per-contact figures, VTU and the
+// pictures on the plane through the axis; then two beads at the same resolution for the FE normal
+// and tangential contact stiffness against the Hertz-Mindlin laws of granular/ (and, with
+// Prestress/3D/Lifetime, the chain's lifetime march).
 int ChainRun::run_chain_3d() {
   const int t_fe = timers_.add("prestress 3d", TimerTable::Kind::effect,
                                "3D chain: mesh, active-set frictional contact, AMG-CG");
