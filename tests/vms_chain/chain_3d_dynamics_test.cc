@@ -149,13 +149,15 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
 }
 
 // Seven beads (the five inner ones free) at 20 Pa: the FE chain buckles under its own prestress
-// (docs/chain.md Sec. 8b). Its bounds are the same chain of rigid beads in granular/ DEM (the
-// inner beads between two fixed beads): with free rotation (no rolling resistance: the patches'
-// elastic rolling stiffness k_r = (4/3) E* a^3 = F R* wholly cancelled by the prestress's
-// geometric stiffness, as the deformed-configuration moment of Sec. 8 says) and with the pinned
-// elastic patch (k_r, no cap: none of it cancelled). The FE growth rate must lie between them;
-// at h = a/1.5 it is within 1.1 % of free rotation (at h = a/3: 13 % below it, Sec. 8b). Without
-// K_G the same FE chain stays bounded over the same time (K_G is what makes it break).
+// (docs/chain.md Sec. 8b), and it is set beside the same chain of rigid beads in granular/ DEM
+// (the inner beads between two fixed beads): with free rotation (no rolling resistance: the
+// patches' elastic rolling stiffness k_r = (4/3) E* a^3 = F R* wholly cancelled by the
+// prestress's geometric stiffness, as the deformed-configuration moment of Sec. 8 says) and with
+// the pinned elastic patch (k_r, no cap: none of it cancelled). At this mesh (h = a/1.5) the FE
+// growth rate lies between them, 1.1 % below free rotation; the test holds it there. The bracket
+// is not a bound at every mesh: the march is not converged in h (a/3: 13 % below free rotation,
+// a/6: 26 % above it, Sec. 8b). Without K_G the same FE chain stays bounded over the same time
+// (K_G is what makes it break).
 TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch) {
   Chain3dSettings s = three_beads();
   s.n_beads = 7;
@@ -211,7 +213,8 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
                   fe.growth_rate / free.growth - 1, 0, 0.05, "granular/ DEM, same chain");
   report_measured("chain 3D march: FE t_chain / rigid beads' (free rotation) - 1 (h = a/1.5)",
                   fe.chain_lifetime / free.t_chain - 1, 0, 0.15, "granular/ DEM, same chain");
-  // 5 %: the beads' and contacts' elastic compliance and dt = 2 us against 1/lambda = 74 us
+  // 5 % beyond the bracket: the beads' and contacts' elastic compliance and dt = 2 us against
+  // 1/lambda = 74 us
   EXPECT_LT(fe.growth_rate, 1.05 * free.growth);
   EXPECT_GT(fe.growth_rate, 0.95 * pinned.growth);
   EXPECT_GT(fe.chain_lifetime, 0.95 * free.t_chain);
