@@ -213,8 +213,12 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
                   fe.growth_rate / free.growth - 1, 0, 0.05, "granular/ DEM, same chain");
   report_measured("chain 3D march: FE t_chain / rigid beads' (free rotation) - 1 (h = a/1.5)",
                   fe.chain_lifetime / free.t_chain - 1, 0, 0.15, "granular/ DEM, same chain");
-  // 5 % beyond the bracket: the beads' and contacts' elastic compliance and dt = 2 us against
-  // 1/lambda = 74 us
+  // At this mesh the FE is within 5 % of free rotation in growth rate and 15 % in t_chain (the
+  // measured -1.1 % and +10 %: the beads' and contacts' elastic compliance, the seed of the air
+  // load's first response, dt = 2 us against 1/lambda = 74 us), and inside the bracket with 5 %
+  // to spare. Both are checks at h = a/1.5, not bounds at every mesh (header).
+  EXPECT_NEAR(fe.growth_rate / free.growth, 1.0, 0.05);
+  EXPECT_NEAR(fe.chain_lifetime / free.t_chain, 1.0, 0.15);
   EXPECT_LT(fe.growth_rate, 1.05 * free.growth);
   EXPECT_GT(fe.growth_rate, 0.95 * pinned.growth);
   EXPECT_GT(fe.chain_lifetime, 0.95 * free.t_chain);
