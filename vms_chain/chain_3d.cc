@@ -1318,11 +1318,7 @@ struct Chain3dModel::Impl {
   void evaluate_contacts() {
     res.contacts.assign(s.n_beads - 1, Contact3dResult{});
     res.wall_contacts.assign(walls() ? 2 : 0, Contact3dResult{});
-    res.centre_displacement.assign(s.n_beads, {0.0, 0.0});
-    for (unsigned k = 0; k < s.n_beads; ++k)
-      for (unsigned c = 0; c < 2; ++c)
-        if (centre_dofs[k][c] != numbers::invalid_dof_index)
-          res.centre_displacement[k][c] = solution(centre_dofs[k][c]);
+    res.centre_displacement = centres_of(solution);
     res.centre_rotation.assign(s.n_beads, 0.0);
     for (unsigned k = 0; k < s.n_beads; ++k) {
       // the gradient just inside the bead at its centre (a vertex of several cells)
