@@ -1147,8 +1147,9 @@ struct Chain3dModel::Impl {
     DoFTools::extract_constant_modes(dof, ComponentMask(), modes);
     amg.initialize(a_eff, elastic_amg_data(s.degree > 1, modes));
 
-    // the static response to the air load with the march's stiffness (K + K_G or K): CG fails
-    // where K + K_G is not positive definite (the prestress beyond the chain's buckling load)
+    // the static response to the air load with the march's stiffness (K + K_G or K). Where
+    // K + K_G is not positive definite (the prestress beyond a buckling load) CG may fail or
+    // converge; the load's work f . w_s <= 0 tells the latter (chain_3d_dynamics.h)
     Vector<double> w_static(dof.n_dofs());
     {
       TrilinosWrappers::PreconditionAMG amg_static;
