@@ -36,6 +36,7 @@
 
 #include "vms_chain/hertz.h"
 #include "vms_chain/sphere_traction.h"
+#include "vms_chain/tied_operator.h"
 
 namespace airgrain::chain {
 
@@ -117,6 +118,9 @@ struct ContactPair {
   double lambda = 0, tau = 0, slip_force = 0;
   // the z components (Chain3dSettings::friction_cone; 0 otherwise and on the symmetry plane)
   double tau_z = 0, slip_force_z = 0;
+  // the z component of the contact force on b in every friction model (the march's release of an
+  // opening pair; about 0 for the normal prestress of identical beads, by their mirror symmetry)
+  double reaction_z = 0;
   bool wall() const { return !(has_a && has_b); }
   const Node& bead_node() const { return has_b ? b : a; }
 };
@@ -151,7 +155,7 @@ struct Chain3dModel::Impl {
   // reference, chain_3d_dynamics.h)
   Vector<double> prestress_solution;
   std::vector<PairState> prestress_state;
-  std::vector<double> prestress_lambda, prestress_tau;
+  std::vector<double> prestress_lambda, prestress_tau, prestress_tau_z;
   bool prestressed = false;
   double rotation = 0;   // relative rotation theta_rel of the clamped end hemispheres [rad]
   double wall_shift = 0; // y displacement of the wall at the +x end in the present solve [m]
@@ -953,6 +957,7 @@ struct Chain3dModel::Impl {
         p.tau = p.state == PairState::open ? 0.0 : force_on_b(1);
         p.tau_z =
             p.state == PairState::open || !s.friction_cone || !z_free(p) ? 0.0 : force_on_b(2);
+        p.reaction_z = p.state == PairState::open || !z_free(p) ? 0.0 : force_on_b(2);
         lmax = std::max(lmax, std::abs(p.lambda));
         dl = std::max(dl, std::abs(p.lambda - lambda_prev[i]));
         lambda_prev[i] = p.lambda;
@@ -1064,10 +1069,12 @@ struct Chain3dModel::Impl {
     prestress_state.clear();
     prestress_lambda.clear();
     prestress_tau.clear();
+    prestress_tau_z.clear();
     for (const auto& p : pairs) {
       prestress_state.push_back(p.state);
       prestress_lambda.push_back(p.lambda);
       prestress_tau.push_back(p.tau);
+      prestress_tau_z.push_back(p.reaction_z);
     }
     prestressed = res.converged;
   }
@@ -1199,17 +1206,42 @@ struct Chain3dModel::Impl {
     // k+1 about the contact centre (Contact3dResult::rolling_moment); the tension the tied pairs
     // would carry; the friction ratio and the moment against the lift-off moment
     std::vector<double> fn(nc), ft(nc), moment(nc);
+    // active_set (chain_3d_dynamics.h): every pair's state, the slip force of a slipping pair
+    // (along y on b), and the relative tangential displacement (y, z) of the increment at the
+    // last step; the prestress's gap of the pairs apart at the prestress (0 for those in contact)
+    const bool update = ms.contacts == MarchContacts::active_set;
+    std::vector<PairState> state = prestress_state;
+    std::vector<double> slip_force(pairs.size(), 0.0), rel_y(pairs.size(), 0.0),
+        rel_z(pairs.size(), 0.0), g_pre(pairs.size(), 0.0);
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      if (prestress_state[i] == PairState::open)
+        g_pre[i] =
+            pairs[i].g0 + prestress_solution(pairs[i].b.d[0]) - prestress_solution(pairs[i].a.d[0]);
+    const auto count_pairs = [&]() {
+      std::vector<unsigned> active(nc, 0), slipping(nc, 0);
+      for (std::size_t i = 0; i < pairs.size(); ++i)
+        if (pairs[i].contact < nc && state[i] != PairState::open) {
+          ++active[pairs[i].contact];
+          if (state[i] == PairState::slip) ++slipping[pairs[i].contact];
+        }
+      return std::make_pair(active, slipping);
+    };
+    // At t = 0 the forces are the prestress's (w = 0: the load is switched on just after it; the
+    // residual with a(0) = 0 would count the load's share on the contact nodes as contact force)
     const auto contact_forces = [&](double t) {
-      kb.vmult(reaction, w);
-      mb.vmult_add(reaction, acc);
-      reaction -= fb;
+      if (t > 0) {
+        kb.vmult(reaction, w);
+        mb.vmult_add(reaction, acc);
+        reaction -= fb;
+      } else
+        reaction = 0;
       std::fill(fn.begin(), fn.end(), 0.0);
       std::fill(ft.begin(), ft.end(), 0.0);
       std::fill(moment.begin(), moment.end(), 0.0);
       std::vector<double> tension(nc, 0.0);
       for (std::size_t i = 0; i < pairs.size(); ++i) {
         const auto& p = pairs[i];
-        if (prestress_state[i] == PairState::open || p.contact >= nc) continue;
+        if ((!update && prestress_state[i] == PairState::open) || p.contact >= nc) continue;
         const double lambda = prestress_lambda[i] + reaction(p.b.d[0]);
         const double tau = prestress_tau[i] + reaction(p.b.d[1]);
         fn[p.contact] += 2 * lambda;
@@ -1253,6 +1285,9 @@ struct Chain3dModel::Impl {
       out.normal_force.push_back(fn);
       out.tangential_force.push_back(ft);
       out.rolling_moment.push_back(moment);
+      const auto [active, slipping] = count_pairs();
+      out.active_pairs.push_back(active);
+      out.slip_pairs.push_back(slipping);
       double amp = 0;
       for (unsigned k = 0; k < s.n_beads; ++k)
         amp = std::max(amp, std::abs(ctr[k][1] - c_pre[k][1]));
@@ -1262,6 +1297,148 @@ struct Chain3dModel::Impl {
     record(0.0);
     SolverControl control(20000, 1.0);
     SolverCG<Vector<double>> cg(control);
+
+    // active_set: one time step's primal-dual active set (chain_3d_dynamics.h). The tied systems
+    // are operators on the base matrix a_base = K + K_G + c0 M (tied_operator.h), preconditioned
+    // by the AMG of the tie set it was last built for; it is rebuilt (the tied matrix assembled
+    // anew) when CG takes more than twice the iterations of the first solve after the last build.
+    TrilinosWrappers::SparseMatrix a_base;
+    if (update) {
+      a_base.copy_from(kb);
+      a_base.add(c0, mb);
+    }
+    const double c_scale = s.youngs_modulus / h_target; // the active set's constant (solve_state)
+    const auto z_free = [&](const ContactPair& p) {
+      return !base.is_constrained(p.b.d[2]) && !base.is_constrained(p.a.d[2]);
+    };
+    const auto ties_of_state = [&]() {
+      std::vector<DofTie> ties;
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        if (state[i] == PairState::open) continue;
+        const ContactPair& p = pairs[i];
+        ties.push_back({p.b.d[0], p.a.d[0], -g_pre[i]}); // the gap closed: g = 0
+        if (state[i] == PairState::stick) ties.push_back({p.b.d[1], p.a.d[1], rel_y[i]});
+        if (z_free(p)) ties.push_back({p.b.d[2], p.a.d[2], rel_z[i]});
+      }
+      return ties;
+    };
+    unsigned reference_iterations = 0; // CG's of the first solve after the last AMG build
+    bool rebuild = false;
+    const auto rebuild_amg = [&](const std::vector<DofTie>& ties) {
+      AffineConstraints<double> tied;
+      tied.merge(base);
+      for (const DofTie& tie : ties) {
+        tied.add_line(tie.slave);
+        tied.add_entry(tie.slave, tie.master, 1.0);
+      }
+      tied.close();
+      TrilinosWrappers::SparseMatrix k_tied, m_tied;
+      Vector<double> f_tied;
+      assemble_dynamics(tied, ms.geometric_stiffness, k_tied, m_tied, f_tied);
+      amg.clear();
+      a_eff.copy_from(k_tied);
+      a_eff.add(c0, m_tied);
+      amg.initialize(a_eff, elastic_amg_data(s.degree > 1, modes));
+      ++out.amg_rebuilds;
+      reference_iterations = 0;
+    };
+    Vector<double> f_step(dof.n_dofs()), f_pairs(dof.n_dofs()), a_new(dof.n_dofs());
+    // z = c0 w_n + c1 v_n + c2 a_n; w_new enters as the first guess and leaves as w_{n+1}, the
+    // states as those of w_{n+1}. false: a linear solve failed
+    const auto contact_step = [&](const Vector<double>& zn) {
+      mb.vmult(f_step, zn);
+      f_step += fb;
+      bool settled = false;
+      for (unsigned it = 0; it < ms.max_contact_iterations && !settled; ++it) {
+        const std::vector<DofTie> ties = ties_of_state();
+        if (rebuild) {
+          rebuild_amg(ties);
+          rebuild = false;
+        }
+        // the contact forces of the pairs not tied, as loads: on b the total force's increment
+        // from the prestress (an open pair releases its prestress force), minus it on a
+        f_pairs = f_step;
+        for (std::size_t i = 0; i < pairs.size(); ++i) {
+          const ContactPair& p = pairs[i];
+          const auto load = [&](unsigned comp, double f) {
+            f_pairs(p.b.d[comp]) += f;
+            f_pairs(p.a.d[comp]) -= f;
+          };
+          if (state[i] == PairState::open) {
+            load(0, -prestress_lambda[i]);
+            load(1, -prestress_tau[i]);
+            if (z_free(p)) load(2, -prestress_tau_z[i]);
+          } else if (state[i] == PairState::slip)
+            load(1, slip_force[i] - prestress_tau[i]);
+        }
+        const TiedOperator<TrilinosWrappers::SparseMatrix> op(a_base, ties);
+        op.condense_rhs(f_pairs, rhs);
+        base.set_zero(rhs);
+        base.set_zero(w_new);
+        op.restrict(w_new);
+        control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
+        try {
+          cg.solve(op, w_new, rhs, amg);
+        } catch (const SolverControl::NoConvergence&) {
+          out.linear_solver_failed = true;
+          return false;
+        }
+        const unsigned its = control.last_step();
+        out.cg_iterations += its;
+        if (reference_iterations == 0)
+          reference_iterations = std::max(its, 10u);
+        else if (its > 2 * reference_iterations)
+          rebuild = true;
+        op.expand(w_new);
+        base.distribute(w_new);
+        ++out.contact_iterations;
+        // the total contact forces on b: the prestress's and the step's reaction
+        a_new.equ(c0, w_new);
+        a_new.add(-1.0, zn);
+        kb.vmult(reaction, w_new);
+        mb.vmult_add(reaction, a_new);
+        reaction -= fb;
+        // settled when no pair changes state and no slip force (the bound mu lambda of the last
+        // iterate: a fixed point) moves by more than 1e-7 mu max |lambda|
+        double lmax = 0;
+        for (std::size_t i = 0; i < pairs.size(); ++i)
+          lmax = std::max(lmax, std::abs(prestress_lambda[i] + reaction(pairs[i].b.d[0])));
+        bool changed = false;
+        for (std::size_t i = 0; i < pairs.size(); ++i) {
+          const ContactPair& p = pairs[i];
+          const double lambda = prestress_lambda[i] + reaction(p.b.d[0]);
+          const double tau = prestress_tau[i] + reaction(p.b.d[1]);
+          // Signorini on the total gap: A = {lambda - c g > 0}
+          const double ck = c_scale * p.area;
+          const double gap = g_pre[i] + w_new(p.b.d[0]) - w_new(p.a.d[0]);
+          PairState next = PairState::open;
+          double force = 0;
+          if (lambda - ck * gap > 0) {
+            // Tresca with the bound mu lambda on the step's relative slip
+            const double bound = s.friction * std::max(0.0, lambda);
+            const double zeta = tau - ck * (w_new(p.b.d[1]) - w_new(p.a.d[1]) - rel_y[i]);
+            if (std::abs(zeta) <= bound)
+              next = PairState::stick;
+            else {
+              next = PairState::slip;
+              force = zeta > 0 ? bound : -bound;
+            }
+          }
+          if (next != state[i] ||
+              std::abs(force - slip_force[i]) > 1e-7 * s.friction * (lmax + 1e-300))
+            changed = true;
+          state[i] = next;
+          slip_force[i] = force;
+        }
+        settled = !changed;
+      }
+      if (!settled) ++out.unconverged_steps;
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        rel_y[i] = w_new(pairs[i].b.d[1]) - w_new(pairs[i].a.d[1]);
+        rel_z[i] = w_new(pairs[i].b.d[2]) - w_new(pairs[i].a.d[2]);
+      }
+      return true;
+    };
     const unsigned n_steps = unsigned(std::ceil(ms.end_time / dt - 1e-9));
     double t_stop = ms.end_time;
     for (unsigned step = 1; step <= n_steps; ++step) {
@@ -1269,19 +1446,23 @@ struct Chain3dModel::Impl {
       // Newmark: (K + K_G + c0 M) w_{n+1} = f + M (c0 w_n + c1 v_n + c2 a_n)
       z.equ(c0, w);
       z.add(c1, v, c2, acc);
-      mc.vmult(rhs, z);
-      rhs += fc;
-      c.set_zero(rhs);
-      control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
       w_new = w;
-      try {
-        cg.solve(a_eff, w_new, rhs, amg);
-      } catch (const SolverControl::NoConvergence&) {
-        out.linear_solver_failed = true;
-        break;
+      if (update) {
+        if (!contact_step(z)) break;
+      } else {
+        mc.vmult(rhs, z);
+        rhs += fc;
+        c.set_zero(rhs);
+        control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
+        try {
+          cg.solve(a_eff, w_new, rhs, amg);
+        } catch (const SolverControl::NoConvergence&) {
+          out.linear_solver_failed = true;
+          break;
+        }
+        out.cg_iterations += control.last_step();
+        c.distribute(w_new);
       }
-      out.cg_iterations += control.last_step();
-      c.distribute(w_new);
       // a_{n+1} = c0 (w_{n+1} - w_n) - c1 v_n - c2 a_n;  v_{n+1} = v_n + dt ((1-g) a_n + g a_{n+1})
       z = w_new;
       z -= w;
@@ -1292,6 +1473,15 @@ struct Chain3dModel::Impl {
       w = w_new;
       out.steps = step;
       contact_forces(t);
+      if (update && out.separation_time < 0) {
+        const auto active = count_pairs().first;
+        for (unsigned k = 0; k < nc; ++k)
+          if (active[k] == 0) {
+            out.separation_time = t;
+            out.separation_contact = int(k);
+            break;
+          }
+      }
       // the breach: the first contact whose overlap from the centres reaches 0 (interpolated)
       const auto ov = overlaps(centres_now());
       for (unsigned k = 0; k < nc && !out.breached; ++k)

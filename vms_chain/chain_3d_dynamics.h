@@ -12,10 +12,25 @@
 //   compressed chain may buckle, and the term by which the rolling moment of a contact is taken
 //   about the deformed configuration (docs/chain.md Sec. 8, rolling);
 // - M: the consistent mass, rho phi_i . phi_j;
-// - the contacts: the prestress's active set frozen. Every node pair in contact at the prestress
-//   is tied (all components) for the increment, the pairs apart stay free. Valid while no pair
-//   opens or slips; the march reports the linear contact forces, and where they would not hold
-//   (|T| > mu F_n at a contact: `yielded`).
+// - the contacts, one of (MarchContacts):
+//   frozen: the prestress's active set frozen. Every node pair in contact at the prestress is
+//     tied (all components) for the increment, the pairs apart stay free. Valid while no pair
+//     opens or slips; the march reports the linear contact forces, and where they would not hold
+//     (|T| > mu F_n at a contact: `yielded`);
+//   active_set: every candidate node pair (those of the prestress, in contact or not) opens,
+//     closes, sticks and slips at every time step, by the primal-dual active set (semi-smooth
+//     Newton) of the prestress (chain_3d.h) on the effective system of the step, on the total
+//     contact forces (the prestress's plus the increment's) and the total gap:
+//       normal: g = g_pre + (w_b - w_a)_x >= 0, lambda >= 0, lambda g = 0;
+//       tangential (along y, Mindlin's unidirectional approximation; z tied while in contact):
+//         stick: (w_b - w_a)_y = its value at the previous step, |tau| <= mu lambda;
+//         slip: tau = mu lambda zeta / |zeta|, zeta = tau - c (the step's relative slip),
+//     with the bound mu lambda of the previous iterate (Hueber, Stadler & Wohlmuth 2008). A pair
+//     that opens releases its prestress force as a load on both nodes. The tied systems are
+//     solved as operators on the one base matrix (tied_operator.h), the AMG of the last tie set
+//     rebuilt when CG needs twice the iterations it took just after the last rebuild.
+//   Both keep the stiffness linear about the prestress: the contacts are nonlinear, the bodies
+//   are not (no geometric nonlinearity beyond K_G).
 // Time stepping: Newmark with gamma >= 1/2 and beta = (gamma + 1/2)^2 / 4, unconditionally stable
 // and, for gamma > 1/2, dissipative for the elastic waves that dt does not resolve (Hughes 1987
 // Sec. 9.1.1); the effective matrix K + K_G + M / (beta dt^2) is constant, one AMG hierarchy
@@ -32,11 +47,15 @@
 
 namespace airgrain::chain {
 
+enum class MarchContacts { frozen, active_set };
+
 struct Chain3dMarchSettings {
-  double time_step = 1e-6;         // dt [s]
-  double end_time = 1e-3;          // [s]
-  double output_interval = 1e-5;   // [s] (a multiple of dt is used)
-  double newmark_gamma = 0.6;      // >= 1/2; beta = (gamma + 1/2)^2 / 4
+  MarchContacts contacts = MarchContacts::active_set;
+  unsigned max_contact_iterations = 40; // active_set: per time step
+  double time_step = 1e-6;              // dt [s]
+  double end_time = 1e-3;               // [s]
+  double output_interval = 1e-5;        // [s] (a multiple of dt is used)
+  double newmark_gamma = 0.6;           // >= 1/2; beta = (gamma + 1/2)^2 / 4
   bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
   bool stop_at_breach = true;
   double after_breach = 0; // [s] marched past the breach
@@ -56,6 +75,16 @@ struct Chain3dMarchResult {
   // [output][contact]: the rolling moment about z of the contact forces on bead k+1 about the
   // contact centre, reference configuration (Contact3dResult::rolling_moment) [N m]
   std::vector<std::vector<double>> rolling_moment;
+  // [output][contact] (active_set; the prestress's with frozen): the node pairs in contact and
+  // those of them slipping (the half model)
+  std::vector<std::vector<unsigned>> active_pairs, slip_pairs;
+  // active_set: the first time a contact has no pair in contact left (the beads separate in the
+  // FE's own contact), and which; -1 while none
+  double separation_time = -1;
+  int separation_contact = -1;
+  unsigned long contact_iterations = 0; // active_set: the active-set iterations of all steps
+  unsigned unconverged_steps = 0;       // active_set: steps whose active set did not settle in time
+  unsigned amg_rebuilds = 0;            // active_set: AMG hierarchies built after the first
   bool breached = false;
   double chain_lifetime = -1; // t_chain [s]
   int breach_contact = -1;

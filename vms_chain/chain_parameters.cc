@@ -289,9 +289,18 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("march", "false", Patterns::Bool(),
                     "The 3D chain's own lifetime: the linearized elastodynamics of the "
                     "prestressed chain, M w'' + (K + K_G) w = f_air, with the prestress's "
-                    "initial-stress matrix K_G, the contacts in contact at the prestress tied, "
-                    "Newmark in time from rest; the breach from the exact distance of the "
-                    "displaced bead centres (docs/chain.md Sec. 8b). Clamped ends, one MPI rank");
+                    "initial-stress matrix K_G, the contacts as `contacts` says, Newmark in time "
+                    "from rest; the breach from the exact distance of the displaced bead centres "
+                    "(docs/chain.md Sec. 8b, 8c). Clamped ends, one MPI rank");
+  prm.declare_entry("contacts", "active set", Patterns::Selection("active set|frozen"),
+                    "active set: every contact node pair opens, closes, sticks and slips at every "
+                    "time step (the prestress's primal-dual active set on the step's effective "
+                    "system, Sec. 8c); frozen: the pairs in contact at the prestress stay tied "
+                    "in all components (valid while none opens or slips; the march reports where "
+                    "that ends, Sec. 8b)");
+  prm.declare_entry("contact iterations", "40", Patterns::Integer(1, 1000),
+                    "contacts = active set: the most active-set iterations per time step (a step "
+                    "that does not settle in them is counted and the march goes on)");
   prm.declare_entry("time step", "1e-6", Patterns::Double(0), "dt of the march [s]");
   prm.declare_entry("end time", "1e-3", Patterns::Double(0),
                     "the march's last time, if no contact breaches before [s]");
@@ -570,6 +579,9 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
   march_3d.output_interval = prm.get_double("output interval");
   march_3d.newmark_gamma = prm.get_double("newmark gamma");
   march_3d.geometric_stiffness = prm.get_bool("geometric stiffness");
+  march_3d.contacts =
+      prm.get("contacts") == "frozen" ? MarchContacts::frozen : MarchContacts::active_set;
+  march_3d.max_contact_iterations = unsigned(prm.get_integer("contact iterations"));
   march_3d.after_breach = 0;
   compare_march_with_rigid_beads = prm.get_bool("compare with rigid beads");
   if (lifetime_3d) {

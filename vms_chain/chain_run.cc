@@ -611,7 +611,9 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
       std::cerr << "3d lifetime: march to " << num(p_.march_3d.end_time) << " s, dt "
                 << num(p_.march_3d.time_step) << " s ("
                 << (p_.march_3d.geometric_stiffness ? "with" : "without")
-                << " the geometric stiffness)\n";
+                << " the geometric stiffness, contacts "
+                << (p_.march_3d.contacts == MarchContacts::frozen ? "frozen" : "by active set")
+                << ")\n";
     Chain3dMarchSettings ms = p_.march_3d;
     const auto n_steps = std::int64_t(std::ceil(ms.end_time / ms.time_step - 1e-9));
     ProgressDisplay progress(!cl_.quiet && ProgressDisplay::stderr_is_terminal(), n_steps);
@@ -641,6 +643,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
       cols.push_back("tangential_force_" + std::to_string(k + 1) + " [N]");
     for (unsigned k = 0; k < nc; ++k)
       cols.push_back("rolling_moment_" + std::to_string(k + 1) + " [N m]");
+    for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_in_contact_" + std::to_string(k + 1));
+    for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_slipping_" + std::to_string(k + 1));
     SeriesCsv csv(dir_->file("lifetime_3d.csv"), cols);
     std::vector<std::vector<Vec3>> shown; // from the prestressed state, for the picture
     for (std::size_t i = 0; i < r.time.size(); ++i) {
@@ -652,6 +656,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
       for (unsigned k = 0; k < nc; ++k) row.push_back(r.normal_force[i][k]);
       for (unsigned k = 0; k < nc; ++k) row.push_back(r.tangential_force[i][k]);
       for (unsigned k = 0; k < nc; ++k) row.push_back(r.rolling_moment[i][k]);
+      for (unsigned k = 0; k < nc; ++k) row.push_back(r.active_pairs[i][k]);
+      for (unsigned k = 0; k < nc; ++k) row.push_back(r.slip_pairs[i][k]);
       csv.row(row);
       std::vector<Vec3> d(nb);
       for (unsigned k = 0; k < nb; ++k)
@@ -670,6 +676,13 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   figure("3d_lifetime_max_tension_fraction", r.max_tension_fraction);
   figure("3d_lifetime_max_rolling_moment_over_liftoff", r.max_rolling_moment_ratio);
   figure("3d_lifetime_liftoff_time_s", r.liftoff_time);
+  figure("3d_lifetime_contacts_active_set",
+         p_.march_3d.contacts == MarchContacts::active_set ? 1.0 : 0.0);
+  figure("3d_lifetime_separation_time_s", r.separation_time);
+  figure("3d_lifetime_contact_iterations_per_step",
+         r.steps ? double(r.contact_iterations) / r.steps : 0.0);
+  figure("3d_lifetime_unconverged_steps", r.unconverged_steps);
+  figure("3d_lifetime_amg_rebuilds", r.amg_rebuilds);
   // the prestress's P-Delta amplification of the air load's static deflection (the middle bead,
   // against the K-only static solve of the air load): A = 1 / (1 - P / P_cr) for a load that
   // deflects the chain in its buckling mode (Southwell)
@@ -697,6 +710,20 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
               << num(r.max_friction_ratio) << ", largest rolling moment / lift-off "
               << num(r.max_rolling_moment_ratio) << " (" << r.steps << " steps, "
               << num(r.wall_seconds) << " s)\n";
+  if (!cl_.quiet && p_.march_3d.contacts == MarchContacts::active_set)
+    std::cerr << "3d lifetime: active set "
+              << num(r.steps ? double(r.contact_iterations) / r.steps : 0.0)
+              << " iterations per step, " << r.unconverged_steps << " steps unsettled, "
+              << r.amg_rebuilds << " AMG rebuilds; "
+              << (r.separation_time >= 0
+                      ? "contact " + std::to_string(r.separation_contact + 1) +
+                            " without a pair in contact at " + num(r.separation_time) + " s"
+                      : std::string("every contact keeps a pair in contact"))
+              << "\n";
+  if (r.unconverged_steps > 0)
+    std::cerr << "airgrain-chain: warning: the contacts' active set did not settle within "
+              << p_.march_3d.max_contact_iterations << " iterations in " << r.unconverged_steps
+              << " of " << r.steps << " steps (Prestress/3D/Lifetime/contact iterations)\n";
   if (!p_.compare_march_with_rigid_beads) return exit_done;
   // the same chain of rigid beads: the inner beads with the FE chain's air load on them
   ChainDynamicsSettings d = p_.dynamics;

@@ -91,6 +91,7 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
   const double omega = std::sqrt(force / u_s / mass);
   const double period = 2 * M_PI / omega;
   Chain3dMarchSettings ms;
+  ms.contacts = MarchContacts::frozen;
   ms.newmark_gamma = 0.5;
   ms.geometric_stiffness = false;
   ms.time_step = period / 100;
@@ -118,6 +119,27 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
                   0, 0.03, "1-dof oscillator");
   EXPECT_NEAR(peak / (2 * u_s), 1.0, 0.03);
   EXPECT_NEAR(t_peak * omega / M_PI, 1.0, 0.03);
+
+  // the contacts by active set: at this load no pair opens or slips, so every step settles in one
+  // iteration on the frozen march's tie set, and the two marches are the same solution (to the
+  // CG tolerance, 1e-10 relative, through different operators: tied_operator.h against the
+  // condensed matrix)
+  Chain3dMarchSettings as = ms;
+  as.contacts = MarchContacts::active_set;
+  const Chain3dMarchResult ra = m.march(as);
+  ASSERT_FALSE(ra.linear_solver_failed);
+  ASSERT_EQ(ra.time.size(), r.time.size());
+  EXPECT_EQ(ra.contact_iterations, ra.steps);
+  EXPECT_EQ(ra.unconverged_steps, 0u);
+  double diff = 0;
+  for (std::size_t i = 0; i < r.time.size(); ++i) {
+    diff =
+        std::max(diff, std::abs(ra.centre_displacement[i][1][1] - r.centre_displacement[i][1][1]));
+    EXPECT_EQ(ra.active_pairs[i], r.active_pairs[i]);
+    EXPECT_EQ(ra.slip_pairs[i][0] + ra.slip_pairs[i][1], 0u);
+  }
+  std::printf("active set against frozen: largest difference %.3e u_s\n", diff / u_s);
+  EXPECT_LT(diff, 1e-6 * u_s);
 
   // the dissipative scheme settles on the static deflection; dt = T/8 (Newmark's damping ratio
   // ~ (gamma - 1/2) w dt / 2 = 0.04) over 30 periods
@@ -167,6 +189,7 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   ASSERT_TRUE(pre.converged);
   const double f_fe = pre.contacts[3].normal_force;
   Chain3dMarchSettings ms;
+  ms.contacts = MarchContacts::frozen;
   ms.time_step = 2e-6;
   ms.end_time = 6e-4;
   ms.output_interval = 1e-5;
@@ -235,6 +258,95 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   EXPECT_FALSE(linear.breached);
   EXPECT_TRUE(linear.static_positive_definite()); // K is positive definite
   EXPECT_FALSE(fe.static_positive_definite());    // K + K_G is not: the bow is past buckling
+}
+
+// The contacts by active set (chain_3d_dynamics.h) where they open and close: the middle of three
+// beads pushed along the axis toward bead 2 by a force of half the prestress's contact force
+// (and, in the second case, also along y): contact 0 unloads, the rim of its patch opens, and
+// contact 1 loads, closing pairs that were apart at the prestress. With K alone the dissipative
+// march at dt = 20 periods of the middle bead's axial mode is quasi-static and settles on the
+// static frictional contact solution of the same load (solve_shift: the prestress's active-set
+// Newton, Signorini and Tresca-Coulomb on the same node pairs): the same displacement of the
+// middle bead and the same pairs in contact.
+TEST(Chain3dDynamics, SettledActiveSetMarchIsTheStaticFrictionalContact) {
+  Chain3dSettings s = three_beads();
+  s.cells_per_contact_radius = 2; // h = a/3: rings of pairs to open and close
+  Chain3dModel probe(s);
+  const double f_n = probe.solve_normal().contacts[0].normal_force;
+  // the load as a uniform traction over the middle bead: no samples of a flow (a zero field),
+  // only its net force, which the model spreads uniformly (Chain3dSettings::bead_air_traction)
+  const auto load = [&](double fx, double fy) {
+    Chain3dSettings::BeadAirTraction none, middle;
+    for (const auto& d : std::vector<std::array<double, 3>>{
+             {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}) {
+      none.direction.push_back(d);
+      none.traction.push_back({0, 0, 0});
+    }
+    middle = none;
+    middle.force = {fx, fy};
+    Chain3dSettings t = s;
+    t.bead_air_traction = {none, middle, none};
+    return t;
+  };
+  const double mass = s.density * 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
+  for (const double fy_share : {0.0, 1.6}) {
+    // fy: 1.6 times what the unloaded contact's friction can hold, mu (F_n - F_x), of which it
+    // takes about half: the outer part of its patch slips (Cattaneo-Mindlin)
+    const double fx = 0.5 * f_n, fy = fy_share * s.friction * (f_n - fx);
+    Chain3dModel m(load(fx, fy));
+    const Chain3dResult pre = m.solve_normal();
+    ASSERT_TRUE(pre.converged);
+    const Chain3dResult stat = m.solve_shift(0.0);
+    ASSERT_TRUE(stat.converged);
+    const double ux = stat.centre_displacement[1][0] - pre.centre_displacement[1][0];
+    const double uy = stat.centre_displacement[1][1] - pre.centre_displacement[1][1];
+    // the rim of contact 0 opens, contact 1 closes more pairs
+    ASSERT_LT(stat.contacts[0].n_active, pre.contacts[0].n_active);
+    ASSERT_GT(stat.contacts[1].n_active, pre.contacts[1].n_active);
+    const double period = 2 * M_PI * std::sqrt(std::abs(ux) * mass / fx);
+    Chain3dMarchSettings ms;
+    ms.contacts = MarchContacts::active_set;
+    ms.geometric_stiffness = false;
+    ms.newmark_gamma = 0.6;
+    ms.time_step = 20 * period;
+    ms.output_interval = ms.time_step;
+    ms.end_time = 40 * ms.time_step;
+    const Chain3dMarchResult r = m.march(ms);
+    ASSERT_FALSE(r.linear_solver_failed);
+    const auto& c_end = r.centre_displacement.back()[1];
+    const double ux_end = c_end[0] - pre.centre_displacement[1][0];
+    const double uy_end = c_end[1] - pre.centre_displacement[1][1];
+    std::printf("F = (%.3f, %.3f) F_n: static u = (%.4e, %.4e) m, pairs in contact %u, %u "
+                "(prestress %u, %u), slipping %u, %u; march: u = (%.6f, %.6f) of it, pairs %u, "
+                "%u, slipping %u, %u; %lu active-set iterations in %u steps, %u unsettled\n",
+                fx / f_n, fy / f_n, ux, uy, stat.contacts[0].n_active, stat.contacts[1].n_active,
+                pre.contacts[0].n_active, pre.contacts[1].n_active, stat.contacts[0].n_slip,
+                stat.contacts[1].n_slip, ux_end / ux, fy > 0 ? uy_end / uy : 0.0,
+                r.active_pairs.back()[0], r.active_pairs.back()[1], r.slip_pairs.back()[0],
+                r.slip_pairs.back()[1], r.contact_iterations, r.steps, r.unconverged_steps);
+    EXPECT_EQ(r.unconverged_steps, 0u);
+    // a settled active set carries no tension: an open pair's force is 0 to the CG tolerance
+    EXPECT_LT(r.max_tension_fraction, 1e-9);
+    EXPECT_EQ(r.active_pairs.back()[0], stat.contacts[0].n_active);
+    EXPECT_EQ(r.active_pairs.back()[1], stat.contacts[1].n_active);
+    // 1e-3: the swing left after 40 steps and, with friction, the march's path (a pair that
+    // slips stops where the step leaves it: Coulomb's path dependence) against the static
+    // solve's single step
+    report_measured("chain 3D march: settled active-set u_x / static frictional contact's - 1",
+                    ux_end / ux - 1, 0, 1e-3, "solve_shift, same pairs");
+    EXPECT_NEAR(ux_end / ux, 1.0, 1e-3);
+    if (fy > 0) {
+      // pairs slip on the way (the static solve's slipping pairs; once the load stands still
+      // they stick where they slipped to: the march's stick is the step's relative slip 0)
+      unsigned slipped = 0;
+      for (const auto& row : r.slip_pairs) slipped = std::max(slipped, row[0] + row[1]);
+      EXPECT_GT(stat.contacts[0].n_slip, 0u);
+      EXPECT_GT(slipped, 0u);
+      report_measured("chain 3D march: settled active-set u_y / static frictional contact's - 1",
+                      uy_end / uy - 1, 0, 1e-3, "solve_shift, same pairs");
+      EXPECT_NEAR(uy_end / uy, 1.0, 1e-3);
+    }
+  }
 }
 
 TEST(Chain3dDynamics, RefusesWhatItCannotMarch) {

@@ -211,6 +211,12 @@ TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
   EXPECT_DOUBLE_EQ(p.march_3d.newmark_gamma, 0.6);
   EXPECT_TRUE(p.march_3d.geometric_stiffness);
   EXPECT_TRUE(p.compare_march_with_rigid_beads);
+  EXPECT_EQ(p.march_3d.contacts, MarchContacts::active_set); // the default
+  EXPECT_EQ(p.march_3d.max_contact_iterations, 40u);
+  EXPECT_EQ(parse({"Prestress/3D/Lifetime/contacts=frozen"}, lifetime).march_3d.contacts,
+            MarchContacts::frozen);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/contacts=tied"}, lifetime), InputError);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/contact iterations=0"}, lifetime), InputError);
   EXPECT_FALSE(parse({"Prestress/model=3d", "Friction/law=coulomb"}).lifetime_3d); // off by default
   const auto refused = [&](const std::vector<std::string>& o, const std::string& entry) {
     try {

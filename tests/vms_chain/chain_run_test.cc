@@ -145,12 +145,20 @@ TEST(ChainRun, ThreeDimensionalChainLifetimeMarch) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto rows = csv_rows(out / "lifetime_3d.csv");
   ASSERT_EQ(rows.size(), 5u); // t = 0 and every 5 us
-  ASSERT_EQ(rows[0].size(), 1u + 3 * 4 + 4 * 3);
+  // time; u_x, u_y, rotation per bead; overlap, forces, moment, pairs in contact and slipping
+  // per contact
+  ASSERT_EQ(rows[0].size(), 1u + 3 * 4 + 6 * 3);
   // the prestress keeps the overlap of the bead centres, within the compression of the clamped
   // end bead's free hemisphere, which moves its centre (0.2 %)
   EXPECT_NEAR(rows[0][1 + 3 * 4], 6.6e-8, 1e-2 * 6.6e-8);
   EXPECT_DOUBLE_EQ(rows[4][0], 2e-5);
   EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_steps"), 20);
+  // the contacts by active set (the default): every step settles, and the prestress's pairs in
+  // contact (6 per contact at this mesh) are the first row's
+  EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_contacts_active_set"), 1);
+  EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_unconverged_steps"), 0);
+  EXPECT_GE(json_figure(out / "run.json", "3d_lifetime_contact_iterations_per_step"), 1);
+  EXPECT_EQ(rows[0][1 + 3 * 4 + 4 * 3], 6);
   EXPECT_NEAR(json_figure(out / "run.json", "3d_rotation_geometric_stiffness_over_virial"), 1.0,
               1e-3);
   EXPECT_GT(json_figure(out / "run.json", "3d_lifetime_rigid_free_wall_seconds"), 0);
