@@ -206,7 +206,7 @@ TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
   const std::string lifetime = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
   const ChainParameters p = parse({}, lifetime);
   EXPECT_TRUE(p.lifetime_3d);
-  EXPECT_DOUBLE_EQ(p.march_3d.time_step, 1e-6);
+  EXPECT_DOUBLE_EQ(p.march_3d.time_step, 5e-6);
   EXPECT_DOUBLE_EQ(p.march_3d.end_time, 1e-3);
   EXPECT_DOUBLE_EQ(p.march_3d.newmark_gamma, 0.6);
   EXPECT_TRUE(p.march_3d.geometric_stiffness);

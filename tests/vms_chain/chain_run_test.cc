@@ -139,7 +139,8 @@ TEST(ChainRun, ThreeDimensionalChainLifetimeMarch) {
   const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
   const std::string small = " --set \"Chain/number of beads=4\"" +
                             std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
-                            " --set \"Prestress/3D/Lifetime/end time=2e-5\"";
+                            " --set \"Prestress/3D/Lifetime/end time=2e-5\"" +
+                            " --set \"Prestress/3D/Lifetime/time step=1e-6\"";
   ASSERT_EQ(run(scene + " --output " + out.string() + small), 0);
   for (const char* f : {"lifetime_3d.csv", "displacement_3d.png", "run.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
