@@ -1301,7 +1301,8 @@ struct Chain3dModel::Impl {
     // active_set: one time step's primal-dual active set (chain_3d_dynamics.h). The tied systems
     // are operators on the base matrix a_base = K + K_G + c0 M (tied_operator.h), preconditioned
     // by the AMG of the tie set it was last built for; it is rebuilt (the tied matrix assembled
-    // anew) when CG takes more than twice the iterations of the first solve after the last build.
+    // anew) when a step's first solve takes more than 1.5 times the iterations of the first step's
+    // first solve after the last build.
     TrilinosWrappers::SparseMatrix a_base;
     if (update) {
       a_base.copy_from(kb);
@@ -1322,7 +1323,10 @@ struct Chain3dModel::Impl {
       }
       return ties;
     };
-    unsigned reference_iterations = 0; // CG's of the first solve after the last AMG build
+    // CG's iterations in the first active-set iteration of the first step after the last AMG
+    // build (the first iterations of later steps compare with it: like with like, each starting
+    // from the predictor)
+    unsigned reference_iterations = 0;
     bool rebuild = false;
     const auto rebuild_amg = [&](const std::vector<DofTie>& ties) {
       AffineConstraints<double> tied;
@@ -1385,9 +1389,9 @@ struct Chain3dModel::Impl {
         }
         const unsigned its = control.last_step();
         out.cg_iterations += its;
-        if (reference_iterations == 0)
+        if (it == 0 && reference_iterations == 0)
           reference_iterations = std::max(its, 10u);
-        else if (its > 2 * reference_iterations)
+        else if (it == 0 && 2 * its > 3 * reference_iterations)
           rebuild = true;
         op.expand(w_new);
         base.distribute(w_new);
@@ -1446,7 +1450,9 @@ struct Chain3dModel::Impl {
       // Newmark: (K + K_G + c0 M) w_{n+1} = f + M (c0 w_n + c1 v_n + c2 a_n)
       z.equ(c0, w);
       z.add(c1, v, c2, acc);
+      // the first guess of the solves: the Taylor predictor w_n + dt v_n + dt^2/2 a_n
       w_new = w;
+      w_new.add(dt, v, 0.5 * dt * dt, acc);
       if (update) {
         if (!contact_step(z)) break;
       } else {

@@ -28,7 +28,8 @@
 //     with the bound mu lambda of the previous iterate (Hueber, Stadler & Wohlmuth 2008). A pair
 //     that opens releases its prestress force as a load on both nodes. The tied systems are
 //     solved as operators on the one base matrix (tied_operator.h), the AMG of the last tie set
-//     rebuilt when CG needs twice the iterations it took just after the last rebuild.
+//     rebuilt when a step's first solve needs 1.5 times the CG iterations of the first step's first
+//     solve after the last rebuild. Every step starts from the predictor w + dt v + dt^2/2 a.
 //   Both keep the stiffness linear about the prestress: the contacts are nonlinear, the bodies
 //   are not (no geometric nonlinearity beyond K_G).
 // Time stepping: Newmark with gamma >= 1/2 and beta = (gamma + 1/2)^2 / 4, unconditionally stable

@@ -178,8 +178,9 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
 // the pinned elastic patch (k_r, no cap: none of it cancelled). At this mesh (h = a/1.5) the FE
 // growth rate lies between them, 1.1 % below free rotation; the test holds it there. The bracket
 // is not a bound at every mesh: the march is not converged in h (a/3: 13 % below free rotation,
-// a/6: 26 % above it, Sec. 8b). Without K_G the same FE chain stays bounded over the same time
-// (K_G is what makes it break).
+// a/6: 26 % above it, Sec. 8b). These are the frozen active set's; the contacts by active set
+// (Sec. 8c) follow below. Without K_G the same FE chain stays bounded over the same time (K_G is
+// what makes it break).
 TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch) {
   Chain3dSettings s = three_beads();
   s.n_beads = 7;
@@ -249,6 +250,40 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   // the frozen active set ends where the first patch lifts off, before the breach
   EXPECT_GT(fe.liftoff_time, 0.0);
   EXPECT_LT(fe.liftoff_time, fe.chain_lifetime);
+
+  // The contacts by active set on the same chain (chain_3d_dynamics.h): as the patches roll,
+  // pairs open on the stretched side and close on the compressed side. The chain still breaks,
+  // no pair carries tension, and every step settles. Its growth rate and t_chain against free
+  // rotation are, like the frozen march's, checks at this mesh (+7 % and +4 % measured).
+  Chain3dMarchSettings as = ms;
+  as.contacts = MarchContacts::active_set;
+  as.time_step = 5e-6; // within 0.2 % of 2 us in t_chain at this mesh (docs/chain.md Sec. 8c)
+  const Chain3dMarchResult act = m.march(as);
+  ASSERT_FALSE(act.linear_solver_failed);
+  ASSERT_TRUE(act.breached);
+  EXPECT_EQ(act.unconverged_steps, 0u);
+  EXPECT_LT(act.max_tension_fraction, 1e-9); // an open pair's force: 0 to the CG tolerance
+  // at the outputs (every 10 us), some contact has lost pairs and some has gained them
+  bool opened = false, closed = false;
+  for (const auto& row : act.active_pairs)
+    for (unsigned k = 0; k < 6; ++k) {
+      opened = opened || row[k] < pre.contacts[k].n_active;
+      closed = closed || row[k] > pre.contacts[k].n_active;
+    }
+  EXPECT_TRUE(opened);
+  EXPECT_TRUE(closed);
+  std::printf("active set: t_chain %.4e s, growth %.1f 1/s, %lu active-set iterations in %u "
+              "steps, %u AMG rebuilds, %.1f s\n",
+              act.chain_lifetime, act.growth_rate, act.contact_iterations, act.steps,
+              act.amg_rebuilds, act.wall_seconds);
+  report_measured("chain 3D march, active set: growth rate / rigid beads' (free rotation) - 1 "
+                  "(h = a/1.5)",
+                  act.growth_rate / free.growth - 1, 0, 0.1, "granular/ DEM, same chain");
+  report_measured("chain 3D march, active set: t_chain / rigid beads' (free rotation) - 1 "
+                  "(h = a/1.5)",
+                  act.chain_lifetime / free.t_chain - 1, 0, 0.15, "granular/ DEM, same chain");
+  EXPECT_NEAR(act.growth_rate / free.growth, 1.0, 0.1);
+  EXPECT_NEAR(act.chain_lifetime / free.t_chain, 1.0, 0.15);
 
   ms.geometric_stiffness = false;
   ms.end_time = fe.chain_lifetime;
