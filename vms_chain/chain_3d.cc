@@ -1297,6 +1297,19 @@ struct Chain3dModel::Impl {
     record(0.0);
     SolverControl control(20000, 1.0);
     SolverCG<Vector<double>> cg(control);
+    // one CG solve for w_new (its first guess in, the solution out) with the right-hand side rhs
+    // to the relative tolerance; false where it fails (linear_solver_failed)
+    const auto solve = [&](const auto& op) {
+      control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
+      try {
+        cg.solve(op, w_new, rhs, amg);
+      } catch (const SolverControl::NoConvergence&) {
+        out.linear_solver_failed = true;
+        return false;
+      }
+      out.cg_iterations += control.last_step();
+      return true;
+    };
 
     // active_set: one time step's primal-dual active set (chain_3d_dynamics.h). The tied systems
     // are operators on the base matrix a_base = K + K_G + c0 M (tied_operator.h), preconditioned
@@ -1380,15 +1393,8 @@ struct Chain3dModel::Impl {
         base.set_zero(rhs);
         base.set_zero(w_new);
         op.restrict(w_new);
-        control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
-        try {
-          cg.solve(op, w_new, rhs, amg);
-        } catch (const SolverControl::NoConvergence&) {
-          out.linear_solver_failed = true;
-          return false;
-        }
+        if (!solve(op)) return false;
         const unsigned its = control.last_step();
-        out.cg_iterations += its;
         if (it == 0 && reference_iterations == 0)
           reference_iterations = std::max(its, 10u);
         else if (it == 0 && 2 * its > 3 * reference_iterations)
@@ -1459,14 +1465,7 @@ struct Chain3dModel::Impl {
         mc.vmult(rhs, z);
         rhs += fc;
         c.set_zero(rhs);
-        control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
-        try {
-          cg.solve(a_eff, w_new, rhs, amg);
-        } catch (const SolverControl::NoConvergence&) {
-          out.linear_solver_failed = true;
-          break;
-        }
-        out.cg_iterations += control.last_step();
+        if (!solve(a_eff)) break;
         c.distribute(w_new);
       }
       // a_{n+1} = c0 (w_{n+1} - w_n) - c1 v_n - c2 a_n;  v_{n+1} = v_n + dt ((1-g) a_n + g a_{n+1})
