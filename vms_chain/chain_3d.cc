@@ -1292,6 +1292,7 @@ struct Chain3dModel::Impl {
       for (unsigned k = 0; k < s.n_beads; ++k)
         amp = std::max(amp, std::abs(ctr[k][1] - c_pre[k][1]));
       amplitude.push_back(amp);
+      if (ms.output) ms.output(out);
     };
     contact_forces(0.0);
     record(0.0);

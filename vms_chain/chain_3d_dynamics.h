@@ -50,6 +50,8 @@ namespace airgrain::chain {
 
 enum class MarchContacts { frozen, active_set };
 
+struct Chain3dMarchResult;
+
 struct Chain3dMarchSettings {
   MarchContacts contacts = MarchContacts::active_set;
   unsigned max_contact_iterations = 40; // active_set: per time step
@@ -62,6 +64,10 @@ struct Chain3dMarchSettings {
   double after_breach = 0; // [s] marched past the breach
   // called after every step with the step number and its time (a terminal's progress display)
   std::function<void(unsigned step, double time)> progress;
+  // called after every output time is recorded, with the result so far (the new output is the
+  // last entry of every series): a run's CSV row as it comes, so that a march that is stopped
+  // keeps what it had
+  std::function<void(const Chain3dMarchResult& so_far)> output;
 };
 
 struct Chain3dMarchResult {

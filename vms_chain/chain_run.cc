@@ -604,6 +604,36 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   // virial of its two contact forces -(F_left + F_right) R
   double k_rot = 0;
   Chain3dMarchResult r;
+  // lifetime_3d.csv, a row per output time as the march records it (flushed: a march that is
+  // stopped, or whose solve fails, keeps its rows so far; their time counts as the march's)
+  std::vector<std::string> cols{"time [s]"};
+  for (unsigned k = 0; k < nb; ++k) cols.push_back("ux_" + std::to_string(k + 1) + " [m]");
+  for (unsigned k = 0; k < nb; ++k) cols.push_back("uy_" + std::to_string(k + 1) + " [m]");
+  for (unsigned k = 0; k < nb; ++k) cols.push_back("rotation_" + std::to_string(k + 1) + " [rad]");
+  for (unsigned k = 0; k < nc; ++k) cols.push_back("overlap_" + std::to_string(k + 1) + " [m]");
+  for (unsigned k = 0; k < nc; ++k)
+    cols.push_back("normal_force_" + std::to_string(k + 1) + " [N]");
+  for (unsigned k = 0; k < nc; ++k)
+    cols.push_back("tangential_force_" + std::to_string(k + 1) + " [N]");
+  for (unsigned k = 0; k < nc; ++k)
+    cols.push_back("rolling_moment_" + std::to_string(k + 1) + " [N m]");
+  for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_in_contact_" + std::to_string(k + 1));
+  for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_slipping_" + std::to_string(k + 1));
+  SeriesCsv csv(dir_->file("lifetime_3d.csv"), cols);
+  const auto write_row = [&](const Chain3dMarchResult& so_far) {
+    const std::size_t i = so_far.time.size() - 1;
+    std::vector<double> row{so_far.time[i]};
+    for (unsigned k = 0; k < nb; ++k) row.push_back(so_far.centre_displacement[i][k][0]);
+    for (unsigned k = 0; k < nb; ++k) row.push_back(so_far.centre_displacement[i][k][1]);
+    for (unsigned k = 0; k < nb; ++k) row.push_back(so_far.centre_rotation[i][k]);
+    for (unsigned k = 0; k < nc; ++k) row.push_back(so_far.overlap[i][k]);
+    for (unsigned k = 0; k < nc; ++k) row.push_back(so_far.normal_force[i][k]);
+    for (unsigned k = 0; k < nc; ++k) row.push_back(so_far.tangential_force[i][k]);
+    for (unsigned k = 0; k < nc; ++k) row.push_back(so_far.rolling_moment[i][k]);
+    for (unsigned k = 0; k < nc; ++k) row.push_back(so_far.active_pairs[i][k]);
+    for (unsigned k = 0; k < nc; ++k) row.push_back(so_far.slip_pairs[i][k]);
+    csv.row(row);
+  };
   {
     auto sc = timers_.scope(t_march);
     k_rot = chain.rotation_stiffness(mid, true);
@@ -618,6 +648,7 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
     const auto n_steps = std::int64_t(std::ceil(ms.end_time / ms.time_step - 1e-9));
     ProgressDisplay progress(!cl_.quiet && ProgressDisplay::stderr_is_terminal(), n_steps);
     ms.progress = [&](unsigned step, double t) { progress.update(step, t, nb); };
+    ms.output = write_row;
     r = chain.march(ms);
     progress.finish();
   }
@@ -631,34 +662,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   }
   {
     auto sc = timers_.scope(t_out);
-    std::vector<std::string> cols{"time [s]"};
-    for (unsigned k = 0; k < nb; ++k) cols.push_back("ux_" + std::to_string(k + 1) + " [m]");
-    for (unsigned k = 0; k < nb; ++k) cols.push_back("uy_" + std::to_string(k + 1) + " [m]");
-    for (unsigned k = 0; k < nb; ++k)
-      cols.push_back("rotation_" + std::to_string(k + 1) + " [rad]");
-    for (unsigned k = 0; k < nc; ++k) cols.push_back("overlap_" + std::to_string(k + 1) + " [m]");
-    for (unsigned k = 0; k < nc; ++k)
-      cols.push_back("normal_force_" + std::to_string(k + 1) + " [N]");
-    for (unsigned k = 0; k < nc; ++k)
-      cols.push_back("tangential_force_" + std::to_string(k + 1) + " [N]");
-    for (unsigned k = 0; k < nc; ++k)
-      cols.push_back("rolling_moment_" + std::to_string(k + 1) + " [N m]");
-    for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_in_contact_" + std::to_string(k + 1));
-    for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_slipping_" + std::to_string(k + 1));
-    SeriesCsv csv(dir_->file("lifetime_3d.csv"), cols);
     std::vector<std::vector<Vec3>> shown; // from the prestressed state, for the picture
     for (std::size_t i = 0; i < r.time.size(); ++i) {
-      std::vector<double> row{r.time[i]};
-      for (unsigned k = 0; k < nb; ++k) row.push_back(r.centre_displacement[i][k][0]);
-      for (unsigned k = 0; k < nb; ++k) row.push_back(r.centre_displacement[i][k][1]);
-      for (unsigned k = 0; k < nb; ++k) row.push_back(r.centre_rotation[i][k]);
-      for (unsigned k = 0; k < nc; ++k) row.push_back(r.overlap[i][k]);
-      for (unsigned k = 0; k < nc; ++k) row.push_back(r.normal_force[i][k]);
-      for (unsigned k = 0; k < nc; ++k) row.push_back(r.tangential_force[i][k]);
-      for (unsigned k = 0; k < nc; ++k) row.push_back(r.rolling_moment[i][k]);
-      for (unsigned k = 0; k < nc; ++k) row.push_back(r.active_pairs[i][k]);
-      for (unsigned k = 0; k < nc; ++k) row.push_back(r.slip_pairs[i][k]);
-      csv.row(row);
       std::vector<Vec3> d(nb);
       for (unsigned k = 0; k < nb; ++k)
         d[k] = {r.centre_displacement[i][k][0] - pre.centre_displacement[k][0],

@@ -97,8 +97,20 @@ TEST(Chain3dDynamics, StepResponseOfTheMiddleBeadIsTheOscillators) {
   ms.time_step = period / 100;
   ms.output_interval = ms.time_step;
   ms.end_time = 0.75 * period;
+  // the output callback sees every output as it is recorded, the result growing by one each time
+  std::size_t calls = 0;
+  bool growing = true;
+  ms.output = [&](const Chain3dMarchResult& so_far) {
+    growing = growing && so_far.time.size() == calls + 1 &&
+              so_far.centre_displacement.size() == calls + 1 &&
+              so_far.active_pairs.size() == calls + 1;
+    ++calls;
+  };
   const Chain3dMarchResult r = m.march(ms);
+  ms.output = nullptr;
   ASSERT_FALSE(r.linear_solver_failed);
+  EXPECT_EQ(calls, r.time.size());
+  EXPECT_TRUE(growing);
   // the march's own static solve with K is solve_shift's (nothing slips): the CG tolerance
   ASSERT_TRUE(r.static_solved);
   EXPECT_NEAR(r.static_deflection[1] / u_s, 1.0, 1e-6);
