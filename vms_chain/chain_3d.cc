@@ -1361,6 +1361,7 @@ struct Chain3dModel::Impl {
       reference_iterations = 0;
     };
     Vector<double> f_step(dof.n_dofs()), f_pairs(dof.n_dofs()), a_new(dof.n_dofs());
+    std::vector<double> lambda_now(pairs.size()); // the pairs' total normal force, this iterate
     // z = c0 w_n + c1 v_n + c2 a_n; w_new enters as the first guess and leaves as w_{n+1}, the
     // states as those of w_{n+1}. false: a linear solve failed
     const auto contact_step = [&](const Vector<double>& zn) {
@@ -1412,12 +1413,14 @@ struct Chain3dModel::Impl {
         // settled when no pair changes state and no slip force (the bound mu lambda of the last
         // iterate: a fixed point) moves by more than 1e-7 mu max |lambda|
         double lmax = 0;
-        for (std::size_t i = 0; i < pairs.size(); ++i)
-          lmax = std::max(lmax, std::abs(prestress_lambda[i] + reaction(pairs[i].b.d[0])));
+        for (std::size_t i = 0; i < pairs.size(); ++i) {
+          lambda_now[i] = prestress_lambda[i] + reaction(pairs[i].b.d[0]);
+          lmax = std::max(lmax, std::abs(lambda_now[i]));
+        }
         bool changed = false;
         for (std::size_t i = 0; i < pairs.size(); ++i) {
           const ContactPair& p = pairs[i];
-          const double lambda = prestress_lambda[i] + reaction(p.b.d[0]);
+          const double lambda = lambda_now[i];
           const double tau = prestress_tau[i] + reaction(p.b.d[1]);
           // Signorini on the total gap: A = {lambda - c g > 0}
           const double ck = c_scale * p.area;

@@ -684,8 +684,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   figure("3d_lifetime_contacts_active_set",
          p_.march_3d.contacts == MarchContacts::active_set ? 1.0 : 0.0);
   figure("3d_lifetime_separation_time_s", r.separation_time);
-  figure("3d_lifetime_contact_iterations_per_step",
-         r.steps ? double(r.contact_iterations) / r.steps : 0.0);
+  const double contact_iterations_per_step = r.steps ? double(r.contact_iterations) / r.steps : 0.0;
+  figure("3d_lifetime_contact_iterations_per_step", contact_iterations_per_step);
   figure("3d_lifetime_unconverged_steps", r.unconverged_steps);
   figure("3d_lifetime_amg_rebuilds", r.amg_rebuilds);
   // the prestress's P-Delta amplification of the air load's static deflection (the middle bead,
@@ -716,8 +716,7 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
               << num(r.max_rolling_moment_ratio) << " (" << r.steps << " steps, "
               << num(r.wall_seconds) << " s)\n";
   if (!cl_.quiet && p_.march_3d.contacts == MarchContacts::active_set)
-    std::cerr << "3d lifetime: active set "
-              << num(r.steps ? double(r.contact_iterations) / r.steps : 0.0)
+    std::cerr << "3d lifetime: active set " << num(contact_iterations_per_step)
               << " iterations per step, " << r.unconverged_steps << " steps unsettled, "
               << r.amg_rebuilds << " AMG rebuilds; "
               << (r.separation_time >= 0
