@@ -25,7 +25,8 @@ target_link_libraries(airgrain_meshfree PUBLIC Eigen3::Eigen ${AIRGRAIN_UMFPACK_
 # the study driver uses core/ (parameters, run directory, CSV) and analysis/ (PNG plots, and the
 # chains of the vibrated bed's scan)
 add_library(airgrain_meshfree_app STATIC study_run.cc fine_coarse_run.cc scene_parameters.cc
-                                        scene_run.cc vibrated_bed.cc linear_solver_choice.cc)
+                                        scene_run.cc vibrated_bed.cc linear_solver_choice.cc
+                                        study_failures.cc)
 target_link_libraries(airgrain_meshfree_app PUBLIC airgrain_meshfree airgrain_core airgrain_analysis)
 
 add_executable(airgrain-meshfree main.cc)

@@ -14,6 +14,7 @@
 #include "coupled/air_forces.h"
 #include "meshfree/linear_solver_choice.h"
 #include "meshfree/random_packing.h"
+#include "meshfree/study_failures.h"
 
 namespace airgrain::meshfree {
 
@@ -104,7 +105,7 @@ bool fine_coarse_requested(dealii::ParameterHandler& prm) {
   return run;
 }
 
-void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool quiet) {
+int run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool quiet) {
   prm.enter_subsection("Fine against coarse");
   RandomPackingCase base;
   base.grains = static_cast<int>(prm.get_integer("grains"));
@@ -137,6 +138,8 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
       average_cols.push_back(std::string("meshfree_over_") + n + "_" + stat);
   }
   SeriesCsv grains_csv(dir + "/fine_coarse.csv", grain_cols);
+  // a packing whose solve fails is recorded and the others go on (meshfree/study_failures.h)
+  StudyFailures failures(dir + "/failures.csv", {"packing_seed", "nodes_per_diameter"}, quiet);
   SeriesCsv summary_csv(dir + "/fine_coarse_summary.csv", summary_cols);
   analysis::Plot plot("FINE AGAINST COARSE: DRAG PER GRAIN", "GRAIN", "DRAG / MEAN ERGUN DRAG");
   int colour = 0;
@@ -153,7 +156,9 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
       RandomPackingCase c = base;
       c.packing_seed = seeds[s];
       c.nodes_per_diameter = n;
-      const auto r = random_packing_flow(c);
+      RandomPackingResult r;
+      if (!failures.attempt({double(seeds[s]), n}, "stokes", [&] { r = random_packing_flow(c); }))
+        continue;
       const double phi = 1 - r.solid_fraction, w = r.superficial_velocity / phi;
       const double n_grains = c.grains, v_cell = std::pow(r.edge, 3);
       std::vector<double> drag_closure, dp_closure, wall_closure;
@@ -227,33 +232,49 @@ void run_fine_coarse(dealii::ParameterHandler& prm, const std::string& dir, bool
   analysis::Plot seeds_plot("MESH-FREE PRESSURE DROP OVER THE CLOSURES, " +
                                 std::to_string(seeds.size()) + " PACKINGS",
                             "NODES PER DIAMETER", "-DP/DX MESH-FREE / CLOSURE");
-  std::vector<double> mean_beetstra, mean_ergun;
+  // over the packings solved at each spacing (a spacing none was solved at: packings = 0, the
+  // statistics NaN)
+  std::vector<double> solved_npd, mean_beetstra, mean_ergun;
+  bool first_points = true;
   for (std::size_t k = 0; k < npd.size(); ++k) {
-    const double m = double(seeds.size());
+    constexpr std::size_t ergun = 1, beetstra = 4; // in `closures`
+    const std::size_t solved = ratio[ergun][k].size();
+    const double m = double(solved);
+    if (solved == 0) {
+      std::vector<double> row(average_cols.size(), std::nan(""));
+      row[0] = npd[k];
+      row[1] = 0;
+      average_csv.row(row);
+      continue;
+    }
     std::vector<double> row{npd[k], m, nodes_sum[k] / m, wall_sum[k] / m};
     std::vector<SampleStatistics> st;
     for (std::size_t i = 0; i < n_closures; ++i) {
       st.push_back(sample_statistics(ratio[i][k]));
       row.insert(row.end(), {st[i].mean, st[i].std, st[i].sem, st[i].min, st[i].max});
     }
-    constexpr std::size_t ergun = 1, beetstra = 4; // in `closures`
+    solved_npd.push_back(npd[k]);
     mean_beetstra.push_back(st[beetstra].mean);
     mean_ergun.push_back(st[ergun].mean);
     average_csv.row(row);
-    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[beetstra][k],
-                          k == 0 ? "PACKINGS / BEETSTRA" : "", 0);
-    seeds_plot.add_points(std::vector<double>(seeds.size(), npd[k]), ratio[ergun][k],
-                          k == 0 ? "PACKINGS / ERGUN" : "", 1);
+    seeds_plot.add_points(std::vector<double>(solved, npd[k]), ratio[beetstra][k],
+                          first_points ? "PACKINGS / BEETSTRA" : "", 0);
+    seeds_plot.add_points(std::vector<double>(solved, npd[k]), ratio[ergun][k],
+                          first_points ? "PACKINGS / ERGUN" : "", 1);
+    first_points = false;
     if (!quiet && seeds.size() > 1)
-      std::printf("%.0f nodes/diameter, %zu packings: -dp/dx over Beetstra %.3f +- %.3f (std), "
-                  "over Ergun %.3f +- %.3f\n",
-                  npd[k], seeds.size(), st[beetstra].mean, st[beetstra].std, st[ergun].mean,
+      std::printf("%.0f nodes/diameter, %zu of %zu packings: -dp/dx over Beetstra %.3f +- %.3f "
+                  "(std), over Ergun %.3f +- %.3f\n",
+                  npd[k], solved, seeds.size(), st[beetstra].mean, st[beetstra].std, st[ergun].mean,
                   st[ergun].std);
   }
-  seeds_plot.add_line(npd, mean_beetstra, "MEAN / BEETSTRA", 0);
-  seeds_plot.add_line(npd, mean_ergun, "MEAN / ERGUN", 1);
+  if (!solved_npd.empty()) {
+    seeds_plot.add_line(solved_npd, mean_beetstra, "MEAN / BEETSTRA", 0);
+    seeds_plot.add_line(solved_npd, mean_ergun, "MEAN / ERGUN", 1);
+  }
   seeds_plot.add_line({npd.front(), npd.back()}, {1, 1}, "CLOSURE = MESH-FREE", 2);
   seeds_plot.write_png(dir + "/fine_coarse_seed_average.png");
+  return failures.finish();
 }
 
 } // namespace airgrain::meshfree

@@ -16,6 +16,7 @@
 #include "meshfree/fine_coarse_run.h"
 #include "meshfree/linear_solver_choice.h"
 #include "meshfree/periodic_array.h"
+#include "meshfree/study_failures.h"
 
 namespace airgrain::meshfree {
 
@@ -81,8 +82,7 @@ int run_study(const CommandLine& cl) {
   if (fine_coarse_requested(prm)) {
     RunDirectory dir(out, policy);
     write_file_atomically(dir.file("parameters.prm"), parameters_as_prm(prm));
-    run_fine_coarse(prm, dir.path(), cl.quiet);
-    return exit_done;
+    return run_fine_coarse(prm, dir.path(), cl.quiet);
   }
   prm.enter_subsection("Periodic array");
   PeriodicArrayCase base;
@@ -129,6 +129,8 @@ int run_study(const CommandLine& cl) {
                                  "node_iterations_per_s"});
   analysis::Plot re_plot("MESH-FREE SPHERE ARRAY: INERTIAL RISE OF THE DRAG", "NODES PER DIAMETER",
                          "K(RE)/K(0) - 1");
+  // a solve that fails is recorded and the sweep goes on (meshfree/study_failures.h)
+  StudyFailures failures(dir.file("failures.csv"), {"order", "nodes_per_diameter"}, cl.quiet);
   int colour = 0;
   for (double m : orders) {
     std::vector<double> re_x, re_rise;
@@ -137,7 +139,8 @@ int run_study(const CommandLine& cl) {
       PeriodicArrayCase c = base;
       c.order = static_cast<int>(m);
       c.nodes_per_diameter = n;
-      const auto r = periodic_array_drag(c);
+      PeriodicArrayResult r;
+      if (!failures.attempt({m, n}, "stokes", [&] { r = periodic_array_drag(c); })) continue;
       const double err = r.drag_factor / reference - 1;
       csv.row({c.solid_fraction, n, m, double(r.nodes), r.drag_factor, reference, err,
                r.drag_factor_face_flux, r.drag_factor_momentum, r.force_balance_error,
@@ -153,16 +156,18 @@ int run_study(const CommandLine& cl) {
         cr.density_updates = 0;
         cr.relaxation = 0.7;
         cr.refactorization_interval = 3;
-        const auto rr = periodic_array_drag(cr);
-        const double rise = rr.drag_factor / r.drag_factor;
-        re_csv->row({c.solid_fraction, n, m, double(rr.nodes), rr.reynolds, rr.drag_factor, rise,
-                     rr.force_balance_error, double(rr.picard_iterations), rr.wall_seconds,
-                     rr.nodes * rr.picard_iterations / rr.wall_seconds});
-        if (!cl.quiet)
-          std::printf("  Re %.2f: K = %.4f, K/K(0) = %.4f, %d Picard iterations, %.2f s\n",
-                      rr.reynolds, rr.drag_factor, rise, rr.picard_iterations, rr.wall_seconds);
-        re_x.push_back(n);
-        re_rise.push_back(rise - 1);
+        PeriodicArrayResult rr;
+        if (failures.attempt({m, n}, "reynolds", [&] { rr = periodic_array_drag(cr); })) {
+          const double rise = rr.drag_factor / r.drag_factor;
+          re_csv->row({c.solid_fraction, n, m, double(rr.nodes), rr.reynolds, rr.drag_factor, rise,
+                       rr.force_balance_error, double(rr.picard_iterations), rr.wall_seconds,
+                       rr.nodes * rr.picard_iterations / rr.wall_seconds});
+          if (!cl.quiet)
+            std::printf("  Re %.2f: K = %.4f, K/K(0) = %.4f, %d Picard iterations, %.2f s\n",
+                        rr.reynolds, rr.drag_factor, rise, rr.picard_iterations, rr.wall_seconds);
+          re_x.push_back(n);
+          re_rise.push_back(rise - 1);
+        }
       }
       xs.push_back(n);
       errs.push_back(std::abs(err));
@@ -181,7 +186,7 @@ int run_study(const CommandLine& cl) {
   cost_plot.write_png(dir.file("study_cost.png"));
   rate_plot.write_png(dir.file("study_nodes_per_second.png"));
   if (reynolds > 0) re_plot.write_png(dir.file("study_reynolds.png"));
-  return exit_done;
+  return failures.finish();
 }
 
 } // namespace airgrain::meshfree

@@ -28,3 +28,8 @@ airgrain_add_test(meshfree_linear_solver_choice_test unit SOURCES linear_solver_
                   LIBS airgrain_meshfree_app)
 airgrain_add_test(meshfree_fine_coarse_seeds_test validation SOURCES fine_coarse_seeds_test.cc
                   LIBS airgrain_meshfree_app)
+airgrain_add_test(meshfree_study_failures_test validation SOURCES study_failures_test.cc
+                  LIBS airgrain_meshfree_app)
+target_compile_definitions(meshfree_study_failures_test PRIVATE
+  AIRGRAIN_MESHFREE_EXE="$<TARGET_FILE:airgrain-meshfree>" AIRGRAIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(meshfree_study_failures_test airgrain-meshfree)
