@@ -32,6 +32,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 #include "vms_chain/hertz.h"
@@ -1175,6 +1176,19 @@ struct Chain3dModel::Impl {
     }
     out.setup_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // a resumed march: the checkpoint's results so far, this piece's setup and static response
+    const Chain3dMarchState* const from = ms.resume;
+    if (from) {
+      check_resumable(*from, ms);
+      Chain3dMarchResult piece = out;
+      out = from->so_far;
+      out.static_solved = piece.static_solved;
+      out.static_load_work = piece.static_load_work;
+      out.static_deflection = piece.static_deflection;
+      out.setup_seconds = piece.setup_seconds;
+      out.interrupted = false;
+      out.resumed_from = from->step;
+    }
 
     const unsigned nc = s.n_beads - 1;
     const unsigned every = std::max(1u, unsigned(std::lround(ms.output_interval / dt)));
@@ -1182,6 +1196,12 @@ struct Chain3dModel::Impl {
     Vector<double> w(dof.n_dofs()), v(dof.n_dofs()), acc(dof.n_dofs()), w_new(dof.n_dofs()),
         z(dof.n_dofs()), rhs(dof.n_dofs()), reaction(dof.n_dofs());
     std::vector<double> amplitude; // the largest |w_y| of a bead centre, at the outputs
+    if (from) {
+      std::copy(from->w.begin(), from->w.end(), w.begin());
+      std::copy(from->v.begin(), from->v.end(), v.begin());
+      std::copy(from->a.begin(), from->a.end(), acc.begin());
+      amplitude = from->amplitude;
+    }
     const auto centres_now = [&]() {
       auto ctr = centres_of(w);
       for (unsigned k = 0; k < s.n_beads; ++k) ctr[k][0] += c_pre[k][0], ctr[k][1] += c_pre[k][1];
@@ -1194,7 +1214,7 @@ struct Chain3dModel::Impl {
                                  {ctr[k + 1][0] - ctr[k][0], ctr[k + 1][1] - ctr[k][1]});
       return o;
     };
-    std::vector<double> overlap_prev = overlaps(c_pre);
+    std::vector<double> overlap_prev = from ? from->overlap : overlaps(c_pre);
     // the prestress's normal force of every contact, and its flat-punch lift-off moment a F / 3
     // (the tilted patch loses contact at its edge there; Johnson 1985 Sec. 5.2)
     std::vector<double> fn0(nc, 0.0);
@@ -1217,6 +1237,13 @@ struct Chain3dModel::Impl {
       if (prestress_state[i] == PairState::open)
         g_pre[i] =
             pairs[i].g0 + prestress_solution(pairs[i].b.d[0]) - prestress_solution(pairs[i].a.d[0]);
+    if (from && update)
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        state[i] = PairState(from->pair_state[i]);
+        slip_force[i] = from->slip_force[i];
+        rel_y[i] = from->rel_y[i];
+        rel_z[i] = from->rel_z[i];
+      }
     const auto count_pairs = [&]() {
       std::vector<unsigned> active(nc, 0), slipping(nc, 0);
       for (std::size_t i = 0; i < pairs.size(); ++i)
@@ -1294,8 +1321,10 @@ struct Chain3dModel::Impl {
       amplitude.push_back(amp);
       if (ms.output) ms.output(out);
     };
-    contact_forces(0.0);
-    record(0.0);
+    if (!from) {
+      contact_forces(0.0);
+      record(0.0);
+    }
     SolverControl control(20000, 1.0);
     SolverCG<Vector<double>> cg(control);
     // one CG solve for w_new (its first guess in, the solution out) with the right-hand side rhs
@@ -1341,7 +1370,8 @@ struct Chain3dModel::Impl {
     // build (the first iterations of later steps compare with it: like with like, each starting
     // from the predictor)
     unsigned reference_iterations = 0;
-    bool rebuild = false;
+    // a resumed march builds the AMG of its state's tie set before its first solve
+    bool rebuild = from && update;
     const auto rebuild_amg = [&](const std::vector<DofTie>& ties) {
       AffineConstraints<double> tied;
       tied.merge(base);
@@ -1454,8 +1484,32 @@ struct Chain3dModel::Impl {
       return true;
     };
     const unsigned n_steps = unsigned(std::ceil(ms.end_time / dt - 1e-9));
-    double t_stop = ms.end_time;
-    for (unsigned step = 1; step <= n_steps; ++step) {
+    double t_stop = from && out.breached ? std::min(ms.end_time, from->stop_time) : ms.end_time;
+    // the state after step `step` (a checkpoint)
+    const auto checkpoint = [&](unsigned step) {
+      Chain3dMarchState st;
+      st.step = step;
+      st.w.assign(w.begin(), w.end());
+      st.v.assign(v.begin(), v.end());
+      st.a.assign(acc.begin(), acc.end());
+      if (update)
+        for (std::size_t i = 0; i < pairs.size(); ++i) {
+          st.pair_state.push_back(int(state[i]));
+          st.slip_force.push_back(slip_force[i]);
+          st.rel_y.push_back(rel_y[i]);
+          st.rel_z.push_back(rel_z[i]);
+        }
+      st.overlap = overlap_prev;
+      st.amplitude = amplitude;
+      st.stop_time = t_stop;
+      st.so_far = out;
+      st.so_far.wall_seconds =
+          (from ? from->so_far.wall_seconds : 0.0) +
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      fingerprint(st, ms);
+      ms.checkpoint(st);
+    };
+    for (unsigned step = (from ? from->step : 0) + 1; step <= n_steps; ++step) {
       const double t = step * dt;
       // Newmark: (K + K_G + c0 M) w_{n+1} = f + M (c0 w_n + c1 v_n + c2 a_n)
       z.equ(c0, w);
@@ -1506,13 +1560,69 @@ struct Chain3dModel::Impl {
       const bool last =
           (out.breached && ms.stop_at_breach && t >= t_stop - 1e-12 * dt) || step == n_steps;
       if (step % every == 0 || last) record(t);
+      const bool stop = ms.stop_requested && ms.stop_requested();
+      if (ms.checkpoint &&
+          (last || stop || (ms.checkpoint_every > 0 && step % ms.checkpoint_every == 0)))
+        checkpoint(step);
+      if (stop && !last) {
+        out.interrupted = true;
+        break;
+      }
       if (last) break;
     }
     // the growth rate over the second half of the march (up to the breach)
     const double t_end = out.breached ? out.chain_lifetime : out.time.back();
     out.growth_rate = exponential_growth_rate(out.time, amplitude, 0.5 * t_end, t_end);
-    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.wall_seconds = (from ? from->so_far.wall_seconds : 0.0) +
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
+  }
+
+  // what a checkpoint must match to be resumed (Chain3dMarchState)
+  void fingerprint(Chain3dMarchState& st, const Chain3dMarchSettings& ms) const {
+    st.n_dofs = dof.n_dofs();
+    st.n_pairs = pairs.size();
+    st.prestress_norm = prestress_solution.l2_norm();
+    st.time_step = ms.time_step;
+    st.newmark_gamma = ms.newmark_gamma;
+    st.output_interval = ms.output_interval;
+    st.contacts = int(ms.contacts);
+    st.geometric_stiffness = ms.geometric_stiffness;
+  }
+
+  // throws std::invalid_argument naming what differs
+  void check_resumable(const Chain3dMarchState& from, const Chain3dMarchSettings& ms) const {
+    Chain3dMarchState here;
+    fingerprint(here, ms);
+    const auto differs = [](const std::string& what, double was, double is) {
+      std::ostringstream m;
+      m << "the march checkpoint's " << what << " is " << was << ", this chain's " << is;
+      throw std::invalid_argument(m.str());
+    };
+    if (from.n_dofs != here.n_dofs) differs("number of dofs", double(from.n_dofs), here.n_dofs);
+    if (from.n_pairs != here.n_pairs)
+      differs("number of contact node pairs", double(from.n_pairs), double(here.n_pairs));
+    if (std::abs(from.prestress_norm - here.prestress_norm) > 1e-8 * here.prestress_norm)
+      differs("prestress norm", from.prestress_norm, here.prestress_norm);
+    if (from.time_step != here.time_step) differs("time step", from.time_step, here.time_step);
+    if (from.newmark_gamma != here.newmark_gamma)
+      differs("Newmark gamma", from.newmark_gamma, here.newmark_gamma);
+    if (from.output_interval != here.output_interval)
+      differs("output interval", from.output_interval, here.output_interval);
+    if (from.contacts != here.contacts)
+      differs("contacts (0 frozen, 1 active set)", from.contacts, here.contacts);
+    if (from.geometric_stiffness != here.geometric_stiffness)
+      differs("geometric stiffness (0/1)", from.geometric_stiffness, here.geometric_stiffness);
+    const bool sized =
+        from.w.size() == here.n_dofs && from.v.size() == here.n_dofs &&
+        from.a.size() == here.n_dofs &&
+        (ms.contacts != MarchContacts::active_set ||
+         (from.pair_state.size() == here.n_pairs && from.slip_force.size() == here.n_pairs &&
+          from.rel_y.size() == here.n_pairs && from.rel_z.size() == here.n_pairs)) &&
+        from.overlap.size() + 1 == s.n_beads;
+    if (!sized) throw std::invalid_argument("the march checkpoint's vectors have the wrong sizes");
+    for (int ps : from.pair_state)
+      if (ps < 0 || ps > 2) throw std::invalid_argument("the march checkpoint's pair states");
   }
 
   void evaluate_contacts() {

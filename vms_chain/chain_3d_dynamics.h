@@ -43,6 +43,7 @@
 // forces of the linear model do not see it); t_chain is the first time a delta_k reaches 0,
 // linearly interpolated between steps.
 #include <array>
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -51,6 +52,7 @@ namespace airgrain::chain {
 enum class MarchContacts { frozen, active_set };
 
 struct Chain3dMarchResult;
+struct Chain3dMarchState;
 
 struct Chain3dMarchSettings {
   MarchContacts contacts = MarchContacts::active_set;
@@ -68,6 +70,19 @@ struct Chain3dMarchSettings {
   // last entry of every series): a run's CSV row as it comes, so that a march that is stopped
   // keeps what it had
   std::function<void(const Chain3dMarchResult& so_far)> output;
+  // Checkpoints (vms_chain/march_checkpoint.h): `checkpoint` is called with the march's state
+  // every `checkpoint_every` steps (0: never), at the last step, and when `stop_requested`
+  // (polled after every step) says true; the march then returns with `interrupted` set
+  std::function<void(const Chain3dMarchState& state)> checkpoint;
+  unsigned checkpoint_every = 0;
+  std::function<bool()> stop_requested;
+  // continue from this state (a checkpoint of the same chain, mesh and march settings: dt,
+  // Newmark's gamma, contacts, geometric stiffness, output interval; the end time may differ)
+  // instead of from rest: the steps, outputs and figures go on as if the march had not stopped,
+  // the output callback is called for the new outputs only. With contacts = active set the AMG
+  // is built anew for the state's tie set, so that CG takes other iterations than the march
+  // that did not stop (the same solution to the solver's tolerance); frozen is exact
+  const Chain3dMarchState* resume = nullptr;
 };
 
 struct Chain3dMarchResult {
@@ -122,8 +137,30 @@ struct Chain3dMarchResult {
   unsigned steps = 0;
   unsigned long cg_iterations = 0;
   bool linear_solver_failed = false;
-  double setup_seconds = 0; // the matrices, the AMG hierarchies and the static response
-  double wall_seconds = 0;  // the whole march
+  bool interrupted = false;  // stopped by stop_requested (after a checkpoint)
+  unsigned resumed_from = 0; // the step a resumed march continued from (0: from rest)
+  double setup_seconds = 0;  // the matrices, the AMG hierarchies and the static response
+  double wall_seconds = 0;   // the whole march, every piece of a resumed one summed
+};
+
+// The march after a step, all it needs to go on (Chain3dMarchSettings::resume).
+struct Chain3dMarchState {
+  unsigned step = 0;           // steps done
+  std::vector<double> w, v, a; // displacement from the prestress, velocity, acceleration
+  std::vector<int> pair_state; // active_set: every candidate pair's state (open 0, stick 1, slip 2)
+  std::vector<double> slip_force;   // active_set: a slipping pair's force along y on b [N]
+  std::vector<double> rel_y, rel_z; // active_set: the pairs' relative tangential displacement [m]
+  std::vector<double> overlap;      // the contacts' overlap from the centres at this step [m]
+  std::vector<double> amplitude;    // the growth rate's samples: the largest |w_y|, per output
+  double stop_time = 0;             // the time the march stops at (end time, or breach + after)
+  Chain3dMarchResult so_far;        // outputs and figures to this step
+  // what a resumed march must match: the model (dofs, candidate pairs, the prestress's
+  // Euclidean norm, to 1e-8) and the settings (exactly)
+  std::size_t n_dofs = 0, n_pairs = 0;
+  double prestress_norm = 0;
+  double time_step = 0, newmark_gamma = 0, output_interval = 0;
+  int contacts = 0; // MarchContacts
+  bool geometric_stiffness = true;
 };
 
 // Newmark's coefficients: beta = (gamma + 1/2)^2 / 4 (throws for gamma < 1/2).

@@ -301,6 +301,11 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("contact iterations", "40", Patterns::Integer(1, 1000),
                     "contacts = active set: the most active-set iterations per time step (a step "
                     "that does not settle in them is counted and the march goes on)");
+  prm.declare_entry("checkpoint interval", "10", Patterns::Integer(0),
+                    "steps between the march's checkpoints (checkpoints/, the newest two kept; "
+                    "one is also written at the march's end and on SIGINT/SIGTERM); continue "
+                    "with --restart DIR, optionally --set \"Prestress/3D/Lifetime/end time=T\"; "
+                    "0: none");
   prm.declare_entry("time step", "1e-6", Patterns::Double(0), "dt of the march [s]");
   prm.declare_entry("end time", "1e-3", Patterns::Double(0),
                     "the march's last time, if no contact breaches before [s]");
@@ -582,6 +587,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
   march_3d.contacts =
       prm.get("contacts") == "frozen" ? MarchContacts::frozen : MarchContacts::active_set;
   march_3d.max_contact_iterations = unsigned(prm.get_integer("contact iterations"));
+  march_3d.checkpoint_every = unsigned(prm.get_integer("checkpoint interval"));
   march_3d.after_breach = 0;
   compare_march_with_rigid_beads = prm.get_bool("compare with rigid beads");
   if (lifetime_3d) {

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "analysis/plot.h"
+#include "core/checkpoint_files.h"
 #include "core/exit_codes.h"
 #include "core/input_error.h"
 #include "core/iso_time.h"
@@ -24,6 +25,7 @@
 #include "core/run_directory.h"
 #include "core/run_manifest.h"
 #include "core/series_csv.h"
+#include "core/signals.h"
 #include "core/timers.h"
 #include "core/version.h"
 #include "vms_chain/axisymmetric_flow.h"
@@ -32,6 +34,7 @@
 #include "vms_chain/chain_pictures.h"
 #include "vms_chain/cross_flow.h"
 #include "vms_chain/hertz.h"
+#include "vms_chain/march_checkpoint.h"
 
 namespace airgrain::chain {
 
@@ -99,6 +102,10 @@ private:
   TimerTable timers_;
   Stopwatch wall_;
   std::string started_;
+  // --restart DIR: the newest march checkpoint of DIR (read before anything is written)
+  std::unique_ptr<Chain3dMarchState> resume_;
+  std::string resume_file_;
+  void read_restart(const std::string& dir);
   JsonWriter figures_; // filled by the modes, inserted into run.json
   std::vector<std::pair<std::string, double>> figure_list_;
   void figure(const std::string& k, double v) { figure_list_.emplace_back(k, v); }
@@ -619,7 +626,9 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
     cols.push_back("rolling_moment_" + std::to_string(k + 1) + " [N m]");
   for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_in_contact_" + std::to_string(k + 1));
   for (unsigned k = 0; k < nc; ++k) cols.push_back("pairs_slipping_" + std::to_string(k + 1));
-  SeriesCsv csv(dir_->file("lifetime_3d.csv"), cols);
+  // a restart keeps the rows up to its checkpoint and writes on from there
+  SeriesCsv csv(dir_->file("lifetime_3d.csv"), cols, resume_ != nullptr,
+                resume_ ? resume_->step * p_.march_3d.time_step : 0.0);
   const auto write_row = [&](const Chain3dMarchResult& so_far) {
     const std::size_t i = so_far.time.size() - 1;
     std::vector<double> row{so_far.time[i]};
@@ -649,8 +658,44 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
     ProgressDisplay progress(!cl_.quiet && ProgressDisplay::stderr_is_terminal(), n_steps);
     ms.progress = [&](unsigned step, double t) { progress.update(step, t, nb); };
     ms.output = write_row;
-    r = chain.march(ms);
+    // checkpoints/checkpoint_<step>.h5, written to a temporary file and renamed; the newest two
+    // kept. SIGINT/SIGTERM during the march: a checkpoint, then exit 130/143
+    const std::string checkpoints =
+        ms.checkpoint_every > 0 || resume_ ? dir_->subdirectory("checkpoints") : "";
+    if (!checkpoints.empty())
+      ms.checkpoint = [&](const Chain3dMarchState& st) {
+        char name[48];
+        std::snprintf(name, sizeof name, "/checkpoint_%09u.h5", st.step);
+        const std::string path = checkpoints + name;
+        write_march_checkpoint(path + ".tmp", st);
+        commit_file_atomically(path + ".tmp", path);
+        keep_latest_checkpoints(checkpoints, 2);
+      };
+    install_interrupt_handlers();
+    ms.stop_requested = [] { return pending_interrupt() != 0; };
+    ms.resume = resume_.get();
+    if (resume_ && !cl_.quiet)
+      std::cerr << "3d lifetime: continuing from step " << resume_->step
+                << " (t = " << num(resume_->step * ms.time_step) << " s) of " << resume_file_
+                << "\n";
+    try {
+      r = chain.march(ms);
+    } catch (const std::invalid_argument& e) {
+      if (!resume_) throw;
+      throw InputError(resume_file_, "checkpoint", e.what(),
+                       "a checkpoint of this run's chain (the same mesh and prestress)");
+    }
     progress.finish();
+  }
+  figure("3d_lifetime_resumed_from_step", r.resumed_from);
+  if (r.interrupted) {
+    std::cerr << "airgrain-chain: interrupted at t = " << num(r.steps * p_.march_3d.time_step)
+              << " s (step " << r.steps << ")"
+              << (latest_checkpoint(dir_->path() + "/checkpoints").empty()
+                      ? std::string("")
+                      : "; continue with --restart " + dir_->path())
+              << "\n";
+    return exit_code_for_signal(pending_interrupt());
   }
   const double virial =
       -(pre.contacts[mid - 1].normal_force + pre.contacts[mid].normal_force) * s.radius;
@@ -1198,6 +1243,33 @@ int ChainRun::run_lifetime_sweep() {
   return exit_done;
 }
 
+void ChainRun::read_restart(const std::string& dir) {
+  if (!(p_.mode == ChainMode::chain && p_.prestress == PrestressModel::three_d && p_.lifetime_3d))
+    throw InputError("command line", "--restart", dir,
+                     "the run directory of a 3D lifetime march (Prestress/model = 3d, "
+                     "Prestress/3D/Lifetime/march = true)");
+  resume_file_ = latest_checkpoint(dir + "/checkpoints");
+  if (resume_file_.empty())
+    throw InputError("command line", "--restart", dir,
+                     "a run directory with checkpoints/checkpoint_*.h5 (Prestress/3D/Lifetime/"
+                     "checkpoint interval > 0)");
+  try {
+    resume_ = std::make_unique<Chain3dMarchState>(read_march_checkpoint(resume_file_));
+  } catch (const std::exception& e) {
+    throw InputError(resume_file_, "checkpoint", e.what(),
+                     "a 3D lifetime march checkpoint written by airgrain-chain");
+  }
+  // the settings it can be checked against before the chain is built (the rest: Chain3dModel)
+  const Chain3dMarchSettings& m = p_.march_3d;
+  if (resume_->time_step != m.time_step || resume_->newmark_gamma != m.newmark_gamma ||
+      resume_->output_interval != m.output_interval || resume_->contacts != int(m.contacts) ||
+      resume_->geometric_stiffness != m.geometric_stiffness)
+    throw InputError(resume_file_, "checkpoint", "time step " + num(resume_->time_step),
+                     "a checkpoint of the march of " + dir +
+                         "/parameters.prm (its time step, Newmark gamma, output interval, "
+                         "contacts and geometric stiffness)");
+}
+
 int ChainRun::execute() {
   started_ = utc_now_iso();
   ChainParameters::declare(prm_);
@@ -1205,13 +1277,36 @@ int ChainRun::execute() {
     print_parameter_documentation(prm_, std::cout);
     return exit_done;
   }
-  if (cl_.case_file.empty())
+  // --restart DIR (the 3D lifetime march): the parameters of DIR, of which only the march's end
+  // time and checkpoint interval may be changed (--set), so that the stages before the march
+  // write again what they wrote the first time
+  const bool restart = !cl_.restart_dir.empty();
+  std::string file = cl_.case_file;
+  if (restart) {
+    if (!file.empty())
+      throw InputError("command line", "CASE.prm", file,
+                       "no case file with --restart DIR (the run's parameters are "
+                       "DIR/parameters.prm)");
+    RunDirectory::check_usable(cl_.restart_dir, RunDirectory::Policy::restart);
+    file = cl_.restart_dir + "/parameters.prm";
+    for (const std::string& o : cl_.overrides) {
+      const std::string entry = o.substr(0, o.find('='));
+      if (entry != "Prestress/3D/Lifetime/end time" &&
+          entry != "Prestress/3D/Lifetime/checkpoint interval")
+        throw InputError("command line", "--set", o,
+                         "with --restart only Prestress/3D/Lifetime/end time or "
+                         "Prestress/3D/Lifetime/checkpoint interval");
+    }
+  }
+  if (file.empty())
     throw InputError("command line", "CASE.prm", "", "a parameter file (.prm or .json)");
-  parse_parameters(prm_, cl_.case_file, cl_.overrides);
-  p_.parse(prm_, cl_.case_file);
-  std::string out = cl_.output_dir;
-  if (out.empty()) out = "runs/" + std::filesystem::path(cl_.case_file).stem().string();
-  auto policy = cl_.overwrite ? RunDirectory::Policy::overwrite : RunDirectory::Policy::fresh;
+  parse_parameters(prm_, file, cl_.overrides);
+  p_.parse(prm_, file);
+  std::string out = restart ? cl_.restart_dir : cl_.output_dir;
+  if (out.empty()) out = "runs/" + std::filesystem::path(file).stem().string();
+  auto policy = restart         ? RunDirectory::Policy::restart
+                : cl_.overwrite ? RunDirectory::Policy::overwrite
+                                : RunDirectory::Policy::fresh;
   // MPI (vms_chain/chain_3d.h): every rank runs the whole study, sharing only the 3D elasticity
   // solves; rank 0 writes the results, the others a private scratch directory removed at the end.
   // Every rank checks the output directory before rank 0 creates it, and all stop (exit 2) if
@@ -1223,8 +1318,9 @@ int ChainRun::execute() {
     if (p_.mode != ChainMode::accuracy_study) check_time_step(p_, p_.dynamics);
     if (p_.lifetime_3d && p_.mode == ChainMode::chain &&
         dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-      throw InputError(cl_.case_file, "Prestress/3D/Lifetime/march", "true",
+      throw InputError(file, "Prestress/3D/Lifetime/march", "true",
                        "false with more than one MPI rank (the march runs on one rank)");
+    if (restart) read_restart(out);
   } catch (const InputError&) {
     failed = 1;
     MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);

@@ -23,11 +23,8 @@ int main(int argc, char** argv) {
       std::cout << command_line_usage("airgrain-chain");
       return exit_done;
     }
-    // The chain study runs in minutes and keeps no checkpoints: refuse --restart instead of
-    // silently starting afresh
-    if (!cl.restart_dir.empty())
-      throw InputError("command line", "--restart", cl.restart_dir,
-                       "no --restart: airgrain-chain writes no checkpoints (run the case again)");
+    // --restart DIR continues the 3D lifetime march of DIR from its newest checkpoint; every
+    // other stage runs in minutes and is run again (vms_chain/chain_run.cc)
     return chain::run_chain(cl);
   } catch (const InputError& e) {
     std::cerr << "airgrain-chain: " << e.what() << "\n" << command_line_usage("airgrain-chain");

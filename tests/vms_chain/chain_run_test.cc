@@ -1,5 +1,6 @@
 // End to end: airgrain-chain on the paper's 11-bead scene writes the stress pictures, the
 // displacement history and t_chain; an existing output directory is refused with exit code 2.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -42,8 +43,10 @@ TEST(ChainRun, PaperSceneWritesPicturesHistoryAndLifetime) {
   // a second run into the same directory is refused (bad input, exit code 2)
   EXPECT_EQ(run(scene + " --output " + out.string()), 2);
   EXPECT_EQ(run(scene + " --output " + out.string() + "_x --set \"Time/time step=1e-5\""), 2);
-  // no checkpoints, so --restart is refused (not silently ignored), the run directory kept
+  // this scene has no checkpoints (only the 3D lifetime march has), so --restart is refused
+  // (not silently ignored), with or without a case file, and the run directory is kept
   EXPECT_EQ(run(scene + " --restart " + out.string()), 2);
+  EXPECT_EQ(run("--restart " + out.string()), 2);
   EXPECT_TRUE(fs::exists(out / "run.json"));
   fs::remove_all(out);
 }
@@ -173,6 +176,72 @@ TEST(ChainRun, ThreeDimensionalChainLifetimeMarch) {
             2);
   EXPECT_FALSE(fs::exists(out.string() + "_x/run.json"));
   fs::remove_all(out);
+}
+
+// The march's checkpoints (Prestress/3D/Lifetime/checkpoint interval, docs/chain.md §8d): the
+// march of the test above to 20 us in one piece, and in two (to 10 us, then --restart DIR with
+// the end time set to 20 us), write the same lifetime_3d.csv; run.json says where it resumed;
+// the newest two checkpoints are kept. A restart that would change anything else, names a case
+// file or finds no checkpoint is refused (exit 2) and leaves the directory as it was.
+TEST(ChainRun, ThreeDimensionalLifetimeMarchResumesFromItsCheckpoint) {
+  const fs::path whole = fs::temp_directory_path() / "airgrain_chain_run_3d_whole_test";
+  const fs::path piece = fs::temp_directory_path() / "airgrain_chain_run_3d_piece_test";
+  fs::remove_all(whole);
+  fs::remove_all(piece);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
+  const std::string small = " --set \"Chain/number of beads=4\"" +
+                            std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
+                            " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
+                            " --set \"Prestress/3D/Lifetime/checkpoint interval=4\"" +
+                            " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"";
+  ASSERT_EQ(run(scene + " --output " + whole.string() + small +
+                " --set \"Prestress/3D/Lifetime/end time=2e-5\""),
+            0);
+  ASSERT_EQ(run(scene + " --output " + piece.string() + small +
+                " --set \"Prestress/3D/Lifetime/end time=1e-5\""),
+            0);
+  ASSERT_EQ(csv_rows(piece / "lifetime_3d.csv").size(), 3u);
+  // refused, the directory as it was: another chain, a case file, a directory without checkpoints
+  const std::string before = [&] {
+    std::ifstream in(piece / "lifetime_3d.csv");
+    std::stringstream t;
+    t << in.rdbuf();
+    return t.str();
+  }();
+  EXPECT_EQ(run("--restart " + piece.string() + " --set \"Chain/number of beads=5\""), 2);
+  EXPECT_EQ(run(scene + " --restart " + piece.string()), 2);
+  EXPECT_EQ(run("--restart " + whole.string() + "_missing"), 2);
+  EXPECT_EQ(csv_rows(piece / "lifetime_3d.csv").size(), 3u);
+  {
+    std::ifstream in(piece / "lifetime_3d.csv");
+    std::stringstream t;
+    t << in.rdbuf();
+    EXPECT_EQ(t.str(), before);
+  }
+  ASSERT_EQ(run("--restart " + piece.string() + " --set \"Prestress/3D/Lifetime/end time=2e-5\""),
+            0);
+  EXPECT_EQ(json_figure(piece / "run.json", "3d_lifetime_resumed_from_step"), 10);
+  EXPECT_EQ(json_figure(piece / "run.json", "3d_lifetime_steps"), 20);
+  EXPECT_EQ(json_figure(whole / "run.json", "3d_lifetime_resumed_from_step"), 0);
+  const auto a = csv_rows(whole / "lifetime_3d.csv"), b = csv_rows(piece / "lifetime_3d.csv");
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), a.size());
+  // column by column, against the column's largest value: the CSV's 10 significant digits and
+  // the active set's CG tolerance 1e-10 with the AMG rebuilt on restart (march_checkpoint_test)
+  for (std::size_t c = 0; c < a[0].size(); ++c) {
+    double scale = 0;
+    for (const auto& row : a) scale = std::max(scale, std::abs(row[c]));
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_NEAR(b[i][c], a[i][c], 1e-8 * scale + 1e-300) << "row " << i << ", column " << c;
+  }
+  // checkpoints at steps 4, 8, 10 (the end) and, resumed, 12 ... 20: the newest two kept
+  std::vector<std::string> kept;
+  for (const auto& e : fs::directory_iterator(piece / "checkpoints"))
+    kept.push_back(e.path().filename().string());
+  std::sort(kept.begin(), kept.end());
+  EXPECT_EQ(kept, (std::vector<std::string>{"checkpoint_000000016.h5", "checkpoint_000000020.h5"}));
+  fs::remove_all(whole);
+  fs::remove_all(piece);
 }
 
 // The 3D chain under the forces of the air flow across it (Air load/model = cross flow with
