@@ -106,6 +106,9 @@ void Hdf5File::write(const std::string& name, const std::vector<Vec3>& d) {
 bool Hdf5File::has(const std::string& name) const {
   return H5Lexists(file_, name.c_str(), H5P_DEFAULT) > 0;
 }
+bool Hdf5File::has_attribute(const std::string& name) const {
+  return H5Aexists(file_, name.c_str()) > 0;
+}
 std::vector<double> Hdf5File::read_doubles(const std::string& name) const {
   return read_array<double>(file_, path_, name, H5T_NATIVE_DOUBLE, 1);
 }

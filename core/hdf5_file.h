@@ -25,7 +25,8 @@ public:
   void write_attribute(const std::string& name, std::int64_t v);
   void write_attribute(const std::string& name, const std::string& v);
 
-  bool has(const std::string& name) const;
+  bool has(const std::string& name) const;           // a dataset
+  bool has_attribute(const std::string& name) const; // a scalar attribute of the file
   std::vector<double> read_doubles(const std::string& name) const;
   std::vector<std::int64_t> read_int64(const std::string& name) const;
   std::vector<std::int32_t> read_int32(const std::string& name) const;

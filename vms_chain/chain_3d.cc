@@ -1123,6 +1123,9 @@ struct Chain3dModel::Impl {
     const auto t0 = std::chrono::steady_clock::now();
     if (!prestressed) throw std::logic_error("Chain3dModel::march needs a converged solve_normal");
     if (walls()) throw std::invalid_argument("Chain3dModel::march needs clamped ends");
+    if (ms.kinematics == ContactKinematics::finite_rotations &&
+        ms.contacts != MarchContacts::active_set)
+      throw std::invalid_argument("Chain3dModel::march: finite rotations need the active set");
     if (n_ranks > 1) throw std::invalid_argument("Chain3dModel::march runs on one MPI rank");
     if (!(ms.time_step > 0) || !(ms.end_time > 0) || !(ms.output_interval > 0) ||
         !(ms.after_breach >= 0))
@@ -1244,6 +1247,56 @@ struct Chain3dModel::Impl {
         rel_y[i] = from->rel_y[i];
         rel_z[i] = from->rel_z[i];
       }
+    // The part of every pair's gap the linear kinematics leave out (rigid_motion_gap_correction):
+    // dg[i] from the beads' rigid motions, the centres' displacement (prestress and increment)
+    // and the rotation about z at the centre, theta_k = 1/2 (du_y/dx - du_x/dy), a linear
+    // functional of w (the shape function gradients at the centre, as `record` evaluates it).
+    // finite_rotations puts it into the ties and the Signorini condition; both report it.
+    const bool finite = ms.kinematics == ContactKinematics::finite_rotations;
+    std::vector<std::vector<std::pair<types::global_dof_index, double>>> rotation_of(s.n_beads);
+    for (unsigned k = 0; k < s.n_beads; ++k) {
+      const auto found = GridTools::find_active_cell_around_point(
+          mapping, dof, Point<3>(centre(k), 0, 1e-6 * s.radius));
+      FEValues<3> fv(mapping, fe, Quadrature<3>(found.second), update_gradients);
+      fv.reinit(found.first);
+      std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+      found.first->get_dof_indices(idx);
+      for (unsigned j = 0; j < fe.n_dofs_per_cell(); ++j) {
+        const unsigned comp = fe.system_to_component_index(j).first;
+        const Tensor<1, 3> g = fv.shape_grad(j, 0);
+        if (comp == 1) rotation_of[k].emplace_back(idx[j], 0.5 * g[0]);
+        if (comp == 0) rotation_of[k].emplace_back(idx[j], -0.5 * g[1]);
+      }
+    }
+    std::vector<double> dg(pairs.size(), 0.0), dg_next(pairs.size(), 0.0);
+    const auto gap_corrections = [&](const Vector<double>& wv, std::vector<double>& out_dg) {
+      auto ctr = centres_of(wv);
+      std::vector<double> theta(s.n_beads, 0.0);
+      for (unsigned k = 0; k < s.n_beads; ++k) {
+        ctr[k][0] += c_pre[k][0] + centre(k);
+        ctr[k][1] += c_pre[k][1];
+        for (const auto& [d, coef] : rotation_of[k]) theta[k] += coef * wv(d);
+      }
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const ContactPair& p = pairs[i];
+        if (p.contact >= nc) continue;
+        const unsigned ka = p.contact, kb = p.contact + 1;
+        const double g_lin = g_pre[i] + wv(p.b.d[0]) - wv(p.a.d[0]);
+        const double d_y = prestress_solution(p.b.d[1]) + wv(p.b.d[1]) -
+                           prestress_solution(p.a.d[1]) - wv(p.a.d[1]);
+        out_dg[i] = rigid_motion_gap_correction({p.a.p[0] - centre(ka), p.a.p[1]},
+                                                {p.b.p[0] - centre(kb), p.b.p[1]}, ctr[ka], ctr[kb],
+                                                theta[ka], theta[kb], g_lin, d_y);
+      }
+    };
+    // the largest |dg| of a pair in contact over the prestress's overlap, this step
+    const auto note_gap_corrections = [&]() {
+      gap_corrections(w, dg_next);
+      for (std::size_t i = 0; i < pairs.size(); ++i)
+        if (pairs[i].contact < nc && (update ? state[i] : prestress_state[i]) != PairState::open)
+          out.max_gap_correction_over_overlap =
+              std::max(out.max_gap_correction_over_overlap, std::abs(dg_next[i]) / s.overlap);
+    };
     const auto count_pairs = [&]() {
       std::vector<unsigned> active(nc, 0), slipping(nc, 0);
       for (std::size_t i = 0; i < pairs.size(); ++i)
@@ -1277,6 +1330,8 @@ struct Chain3dModel::Impl {
         tension[p.contact] += 2 * std::max(0.0, -lambda);
       }
       for (unsigned k = 0; k < nc; ++k) {
+        out.max_normal_force_over_prestress =
+            std::max(out.max_normal_force_over_prestress, fn[k] / fn0[k]);
         const double ratio = s.friction > 0 && fn[k] > 0 ? std::abs(ft[k]) / (s.friction * fn[k])
                                                          : std::numeric_limits<double>::infinity();
         out.max_friction_ratio = std::max(out.max_friction_ratio, ratio);
@@ -1360,7 +1415,7 @@ struct Chain3dModel::Impl {
       for (std::size_t i = 0; i < pairs.size(); ++i) {
         if (state[i] == PairState::open) continue;
         const ContactPair& p = pairs[i];
-        ties.push_back({p.b.d[0], p.a.d[0], -g_pre[i]}); // the gap closed: g = 0
+        ties.push_back({p.b.d[0], p.a.d[0], -g_pre[i] - dg[i]}); // the gap closed: g = 0
         if (state[i] == PairState::stick) ties.push_back({p.b.d[1], p.a.d[1], rel_y[i]});
         if (z_free(p)) ties.push_back({p.b.d[2], p.a.d[2], rel_z[i]});
       }
@@ -1399,6 +1454,9 @@ struct Chain3dModel::Impl {
       f_step += fb;
       bool settled = false;
       for (unsigned it = 0; it < ms.max_contact_iterations && !settled; ++it) {
+        // finite rotations: the gaps' rigid-motion part from the last iterate (the predictor
+        // first), a fixed point with the active set
+        if (finite) gap_corrections(w_new, dg);
         const std::vector<DofTie> ties = ties_of_state();
         if (rebuild) {
           rebuild_amg(ties);
@@ -1454,7 +1512,7 @@ struct Chain3dModel::Impl {
           const double tau = prestress_tau[i] + reaction(p.b.d[1]);
           // Signorini on the total gap: A = {lambda - c g > 0}
           const double ck = c_scale * p.area;
-          const double gap = g_pre[i] + w_new(p.b.d[0]) - w_new(p.a.d[0]);
+          const double gap = g_pre[i] + dg[i] + w_new(p.b.d[0]) - w_new(p.a.d[0]);
           PairState next = PairState::open;
           double force = 0;
           if (lambda - ck * gap > 0) {
@@ -1473,6 +1531,12 @@ struct Chain3dModel::Impl {
             changed = true;
           state[i] = next;
           slip_force[i] = force;
+        }
+        // finite rotations: settled also when the gaps' rigid-motion part has stopped moving
+        if (finite && !changed) {
+          gap_corrections(w_new, dg_next);
+          for (std::size_t i = 0; i < pairs.size() && !changed; ++i)
+            changed = std::abs(dg_next[i] - dg[i]) > 1e-4 * s.overlap;
         }
         settled = !changed;
       }
@@ -1536,6 +1600,7 @@ struct Chain3dModel::Impl {
       w = w_new;
       out.steps = step;
       contact_forces(t);
+      note_gap_corrections();
       if (update && out.separation_time < 0) {
         const auto active = count_pairs().first;
         for (unsigned k = 0; k < nc; ++k)
@@ -1587,6 +1652,7 @@ struct Chain3dModel::Impl {
     st.newmark_gamma = ms.newmark_gamma;
     st.output_interval = ms.output_interval;
     st.contacts = int(ms.contacts);
+    st.kinematics = int(ms.kinematics);
     st.geometric_stiffness = ms.geometric_stiffness;
   }
 
@@ -1611,6 +1677,9 @@ struct Chain3dModel::Impl {
       differs("output interval", from.output_interval, here.output_interval);
     if (from.contacts != here.contacts)
       differs("contacts (0 frozen, 1 active set)", from.contacts, here.contacts);
+    if (from.kinematics != here.kinematics)
+      differs("contact kinematics (0 linear, 1 finite rotations)", from.kinematics,
+              here.kinematics);
     if (from.geometric_stiffness != here.geometric_stiffness)
       differs("geometric stiffness (0/1)", from.geometric_stiffness, here.geometric_stiffness);
     const bool sized =

@@ -14,6 +14,23 @@ double bead_pair_overlap(double radius, double spacing, const std::array<double,
   return 2 * radius - std::hypot(spacing + du[0], du[1]);
 }
 
+double rigid_motion_gap_correction(const std::array<double, 2>& rho_a,
+                                   const std::array<double, 2>& rho_b,
+                                   const std::array<double, 2>& c_a,
+                                   const std::array<double, 2>& c_b, double theta_a, double theta_b,
+                                   double g_lin, double d_y) {
+  const double lx = c_b[0] - c_a[0], ly = c_b[1] - c_a[1], l = std::hypot(lx, ly);
+  const double nx = lx / l, ny = ly / l;
+  // r = (Rot(theta) - I - theta e_z x) rho: the rotation's part beyond the linear one
+  const auto beyond_linear = [](const std::array<double, 2>& rho, double theta) {
+    const double c = std::cos(theta), sn = std::sin(theta);
+    return std::array<double, 2>{(c - 1) * rho[0] - (sn - theta) * rho[1],
+                                 (sn - theta) * rho[0] + (c - 1) * rho[1]};
+  };
+  const auto ra = beyond_linear(rho_a, theta_a), rb = beyond_linear(rho_b, theta_b);
+  return (nx - 1) * g_lin + ny * d_y + nx * (rb[0] - ra[0]) + ny * (rb[1] - ra[1]);
+}
+
 double exponential_growth_rate(const std::vector<double>& t, const std::vector<double>& amplitude,
                                double t_from, double t_to) {
   double n = 0, st = 0, sy = 0, stt = 0, sty = 0, envelope = 0;

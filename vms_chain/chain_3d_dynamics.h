@@ -32,6 +32,16 @@
 //     solve after the last rebuild. Every step starts from the predictor w + dt v + dt^2/2 a.
 //   Both keep the stiffness linear about the prestress: the contacts are nonlinear, the bodies
 //   are not (no geometric nonlinearity beyond K_G).
+// The active set's gaps (ContactKinematics): linear, g = g_pre + (w_b - w_a)_x; or with finite
+//   rotations, g = g_pre + (w_b - w_a)_x + dg, where dg (rigid_motion_gap_correction) takes the
+//   beads' rigid motions (the centres' displacement, the rotation about z at the centre)
+//   exactly, along the current centre line. The linear rotation u = theta e_z x rho moves every
+//   surface point of a bead outward by R theta^2 / 2, so that the linear contacts overlap more
+//   the more the beads roll, and the normal forces nearly double by the breach (docs/chain.md
+//   Sec. 8e); rolling without slip keeps the mirror node pairs the material contact points, so
+//   the pairs stay those of the prestress. dg enters the ties' offsets and the Signorini
+//   condition, from the last iterate (a fixed point with the active set: settled also when no
+//   dg moves by more than 1e-4 delta). The bodies' strains stay linear.
 // Time stepping: Newmark with gamma >= 1/2 and beta = (gamma + 1/2)^2 / 4, unconditionally stable
 // and, for gamma > 1/2, dissipative for the elastic waves that dt does not resolve (Hughes 1987
 // Sec. 9.1.1); the effective matrix K + K_G + M / (beta dt^2) is constant, one AMG hierarchy
@@ -50,17 +60,22 @@
 namespace airgrain::chain {
 
 enum class MarchContacts { frozen, active_set };
+// The contact gaps of the active set: linear in the displacement about the prestress, or with
+// the beads' rigid motions (centre translation, rotation about z) taken exactly along the
+// current centre line (rigid_motion_gap_correction; the bodies stay linear)
+enum class ContactKinematics { linear, finite_rotations };
 
 struct Chain3dMarchResult;
 struct Chain3dMarchState;
 
 struct Chain3dMarchSettings {
   MarchContacts contacts = MarchContacts::active_set;
-  unsigned max_contact_iterations = 40; // active_set: per time step
-  double time_step = 1e-6;              // dt [s]
-  double end_time = 1e-3;               // [s]
-  double output_interval = 1e-5;        // [s] (a multiple of dt is used)
-  double newmark_gamma = 0.6;           // >= 1/2; beta = (gamma + 1/2)^2 / 4
+  unsigned max_contact_iterations = 40;                     // active_set: per time step
+  ContactKinematics kinematics = ContactKinematics::linear; // active_set only
+  double time_step = 1e-6;                                  // dt [s]
+  double end_time = 1e-3;                                   // [s]
+  double output_interval = 1e-5;                            // [s] (a multiple of dt is used)
+  double newmark_gamma = 0.6;                               // >= 1/2; beta = (gamma + 1/2)^2 / 4
   bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
   bool stop_at_breach = true;
   double after_breach = 0; // [s] marched past the breach
@@ -137,7 +152,11 @@ struct Chain3dMarchResult {
   unsigned steps = 0;
   unsigned long cg_iterations = 0;
   bool linear_solver_failed = false;
-  bool interrupted = false;  // stopped by stop_requested (after a checkpoint)
+  // the largest |dg| (rigid_motion_gap_correction) of a pair in contact over the overlap delta of
+  // the prestress, over the steps: where it nears 1 the linear kinematics have failed
+  double max_gap_correction_over_overlap = 0;
+  double max_normal_force_over_prestress = 0; // the largest F_n(t) / F_n(0) of a contact
+  bool interrupted = false;                   // stopped by stop_requested (after a checkpoint)
   unsigned resumed_from = 0; // the step a resumed march continued from (0: from rest)
   double setup_seconds = 0;  // the matrices, the AMG hierarchies and the static response
   double wall_seconds = 0;   // the whole march, every piece of a resumed one summed
@@ -159,7 +178,8 @@ struct Chain3dMarchState {
   std::size_t n_dofs = 0, n_pairs = 0;
   double prestress_norm = 0;
   double time_step = 0, newmark_gamma = 0, output_interval = 0;
-  int contacts = 0; // MarchContacts
+  int contacts = 0;   // MarchContacts
+  int kinematics = 0; // ContactKinematics
   bool geometric_stiffness = true;
 };
 
@@ -168,6 +188,23 @@ struct NewmarkCoefficients {
   double gamma = 0.5, beta = 0.25;
   explicit NewmarkCoefficients(double gamma);
 };
+
+// The part of a contact node pair's gap that the linear kinematics leave out (docs/chain.md
+// Sec. 8e). The pair is a material point on bead A and its mirror image on bead B, at rho_a and
+// rho_b from their bead's centre in the x-y plane. From the beads' rigid motions taken exactly
+// (the displaced centres c_a, c_b, the rotations theta_a, theta_b about z), the gap along the
+// current centre line n = (c_b - c_a) / |c_b - c_a| is g_lin + dg, where g_lin is the linear
+// model's gap along x and d_y the pair's relative y displacement (linear):
+//   dg = (n_x - 1) g_lin + n_y d_y + n . (r_b - r_a),  r = (Rot(theta) - I - theta e_z x) rho.
+// dg vanishes to first order in the motion. For two beads turning like gears (theta_b = -theta_a,
+// centres fixed) it is R (theta_a^2 + theta_b^2) / 2 cos(phi) to second order: the linear
+// rotation moves every surface point of a bead outward by R theta^2 / 2, so the linear contacts
+// overlap more as the beads roll. [m]
+double rigid_motion_gap_correction(const std::array<double, 2>& rho_a,
+                                   const std::array<double, 2>& rho_b,
+                                   const std::array<double, 2>& c_a,
+                                   const std::array<double, 2>& c_b, double theta_a, double theta_b,
+                                   double g_lin, double d_y);
 
 // The overlap of two beads of radius R whose centres are `spacing` apart along x, displaced by
 // du = (du_x, du_y) relative to each other: 2R - |(spacing + du_x, du_y)| [m].

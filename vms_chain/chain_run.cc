@@ -652,6 +652,9 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
                 << (p_.march_3d.geometric_stiffness ? "with" : "without")
                 << " the geometric stiffness, contacts "
                 << (p_.march_3d.contacts == MarchContacts::frozen ? "frozen" : "by active set")
+                << (p_.march_3d.kinematics == ContactKinematics::finite_rotations
+                        ? ", finite rotations"
+                        : "")
                 << ")\n";
     Chain3dMarchSettings ms = p_.march_3d;
     const auto n_steps = std::int64_t(std::ceil(ms.end_time / ms.time_step - 1e-9));
@@ -729,6 +732,10 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   figure("3d_lifetime_contacts_active_set",
          p_.march_3d.contacts == MarchContacts::active_set ? 1.0 : 0.0);
   figure("3d_lifetime_separation_time_s", r.separation_time);
+  figure("3d_lifetime_contact_kinematics_finite_rotations",
+         p_.march_3d.kinematics == ContactKinematics::finite_rotations ? 1.0 : 0.0);
+  figure("3d_lifetime_max_gap_correction_over_overlap", r.max_gap_correction_over_overlap);
+  figure("3d_lifetime_max_normal_force_over_prestress", r.max_normal_force_over_prestress);
   const double contact_iterations_per_step = r.steps ? double(r.contact_iterations) / r.steps : 0.0;
   figure("3d_lifetime_contact_iterations_per_step", contact_iterations_per_step);
   figure("3d_lifetime_unconverged_steps", r.unconverged_steps);
@@ -769,6 +776,14 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
                             " without a pair in contact at " + num(r.separation_time) + " s"
                       : std::string("every contact keeps a pair in contact"))
               << "\n";
+  if (!cl_.quiet)
+    std::cerr << "3d lifetime: the contacts' normal forces reach "
+              << num(r.max_normal_force_over_prestress) << " x the prestress's; the rigid-motion "
+              << "part of the gaps "
+              << (p_.march_3d.kinematics == ContactKinematics::finite_rotations
+                      ? "(taken exactly) reaches "
+                      : "(left out: linear kinematics) would reach ")
+              << num(r.max_gap_correction_over_overlap) << " x the overlap\n";
   if (r.unconverged_steps > 0)
     std::cerr << "airgrain-chain: warning: the contacts' active set did not settle within "
               << p_.march_3d.max_contact_iterations << " iterations in " << r.unconverged_steps
@@ -1263,11 +1278,12 @@ void ChainRun::read_restart(const std::string& dir) {
   const Chain3dMarchSettings& m = p_.march_3d;
   if (resume_->time_step != m.time_step || resume_->newmark_gamma != m.newmark_gamma ||
       resume_->output_interval != m.output_interval || resume_->contacts != int(m.contacts) ||
-      resume_->geometric_stiffness != m.geometric_stiffness)
+      resume_->geometric_stiffness != m.geometric_stiffness ||
+      resume_->kinematics != int(m.kinematics))
     throw InputError(resume_file_, "checkpoint", "time step " + num(resume_->time_step),
                      "a checkpoint of the march of " + dir +
                          "/parameters.prm (its time step, Newmark gamma, output interval, "
-                         "contacts and geometric stiffness)");
+                         "contacts, contact kinematics and geometric stiffness)");
 }
 
 int ChainRun::execute() {

@@ -58,6 +58,7 @@ void write_march_checkpoint(const std::string& path, const Chain3dMarchState& st
   f.write_attribute("newmark_gamma", st.newmark_gamma);
   f.write_attribute("output_interval", st.output_interval);
   f.write_attribute("contacts", std::int64_t(st.contacts));
+  f.write_attribute("kinematics", std::int64_t(st.kinematics));
   f.write_attribute("geometric_stiffness", std::int64_t(st.geometric_stiffness));
   f.write_attribute("n_outputs", std::int64_t(n_out));
   f.write_attribute("n_beads", std::int64_t(nb));
@@ -101,6 +102,8 @@ void write_march_checkpoint(const std::string& path, const Chain3dMarchState& st
       {"yield_time", r.yield_time},
       {"yield_contact", r.yield_contact},
       {"max_friction_ratio", r.max_friction_ratio},
+      {"max_gap_correction_over_overlap", r.max_gap_correction_over_overlap},
+      {"max_normal_force_over_prestress", r.max_normal_force_over_prestress},
       {"max_tension_fraction", r.max_tension_fraction},
       {"max_rolling_moment_ratio", r.max_rolling_moment_ratio},
       {"liftoff_time", r.liftoff_time},
@@ -131,6 +134,8 @@ Chain3dMarchState read_march_checkpoint(const std::string& path) {
   st.newmark_gamma = f.read_attribute_double("newmark_gamma");
   st.output_interval = f.read_attribute_double("output_interval");
   st.contacts = int(f.read_attribute_int64("contacts"));
+  // written since the finite-rotation kinematics; the checkpoints before are linear
+  st.kinematics = f.has_attribute("kinematics") ? int(f.read_attribute_int64("kinematics")) : 0;
   st.geometric_stiffness = f.read_attribute_int64("geometric_stiffness") != 0;
   const auto n_out = std::size_t(f.read_attribute_int64("n_outputs"));
   const auto nb = std::size_t(f.read_attribute_int64("n_beads"));
@@ -183,6 +188,12 @@ Chain3dMarchState read_march_checkpoint(const std::string& path) {
   r.yield_time = fig("yield_time");
   r.yield_contact = int(fig("yield_contact"));
   r.max_friction_ratio = fig("max_friction_ratio");
+  // written since the finite-rotation kinematics (0 in the checkpoints before)
+  const auto fig_or_0 = [&](const char* name) {
+    return f.has_attribute(std::string("result_") + name) ? fig(name) : 0.0;
+  };
+  r.max_gap_correction_over_overlap = fig_or_0("max_gap_correction_over_overlap");
+  r.max_normal_force_over_prestress = fig_or_0("max_normal_force_over_prestress");
   r.max_tension_fraction = fig("max_tension_fraction");
   r.max_rolling_moment_ratio = fig("max_rolling_moment_ratio");
   r.liftoff_time = fig("liftoff_time");

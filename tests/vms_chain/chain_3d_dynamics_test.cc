@@ -38,6 +38,55 @@ TEST(Chain3dDynamics, NewmarkOverlapAndGrowthRate) {
   EXPECT_NEAR(exponential_growth_rate(t, osc, 5e-5, 2e-4), 0.0, 1e-6); // round-off
 }
 
+// The rigid-motion part of a pair's gap (rigid_motion_gap_correction, docs/chain.md Sec. 8e)
+// against the exact geometry of rolling spheres (R = 1, centres L = 2 - delta apart):
+// - two beads turning like gears (theta_b = -theta_a, centres fixed): the pair at material angle
+//   phi has the exact gap L - 2 cos(phi + theta_a), which the linear gap plus the correction
+//   give to round-off; for small theta the correction is R (theta_a^2 + theta_b^2) / 2 cos(phi);
+// - bead b rolling without slip around a fixed bead a (centre at angle psi, rotation 2 psi):
+//   the mirror pair at phi = psi touches with the gap L - 2 of the reference contact, at every
+//   psi (rolling without slip keeps the mirror pairs the material contact points), while the
+//   linear gap alone is off by about 2 psi^2, i.e. the spurious overlap of the linear rotation.
+TEST(Chain3dDynamics, RigidMotionGapCorrectionIsExactForRollingBeads) {
+  const double delta = 1e-3, l = 2 - delta;
+  for (const double theta : {0.01, 0.05, 0.2})
+    for (const double phi : {-0.3, -0.1, 0.0, 0.05, 0.3}) {
+      const std::array<double, 2> rho_a{std::cos(phi), std::sin(phi)},
+          rho_b{-std::cos(phi), std::sin(phi)};
+      // linear: u = theta e_z x rho on each bead
+      const double g_lin = l - 2 * std::cos(phi) + 2 * theta * std::sin(phi), d_y = 0;
+      const double dg =
+          rigid_motion_gap_correction(rho_a, rho_b, {0, 0}, {l, 0}, theta, -theta, g_lin, d_y);
+      EXPECT_NEAR(g_lin + dg, l - 2 * std::cos(phi + theta), 1e-14);
+      // second order: the relative error of theta^2 cos(phi) is O(theta)
+      EXPECT_NEAR(dg / (theta * theta * std::cos(phi)), 1.0, 1.5 * theta);
+    }
+  for (const double psi : {0.005, 0.02, 0.1}) {
+    const std::array<double, 2> c_b{l * std::cos(psi), l * std::sin(psi)};
+    const double theta_b = 2 * psi; // rolling without slip on the fixed bead a
+    for (const double phi : {psi, 0.0, -0.2}) {
+      const std::array<double, 2> rho_a{std::cos(phi), std::sin(phi)},
+          rho_b{-std::cos(phi), std::sin(phi)};
+      // linear: b translated by c_b - (l, 0) and turned by theta_b e_z x
+      const std::array<double, 2> u_b{c_b[0] - l - theta_b * rho_b[1], c_b[1] + theta_b * rho_b[0]};
+      const double g_lin = l + rho_b[0] + u_b[0] - rho_a[0], d_y = u_b[1];
+      const double dg =
+          rigid_motion_gap_correction(rho_a, rho_b, {0, 0}, c_b, 0, theta_b, g_lin, d_y);
+      // exact: the gap of the two material points along the centre line
+      const double c = std::cos(theta_b), sn = std::sin(theta_b);
+      const std::array<double, 2> x_b{c_b[0] + c * rho_b[0] - sn * rho_b[1],
+                                      c_b[1] + sn * rho_b[0] + c * rho_b[1]};
+      const double exact =
+          (std::cos(psi) * (x_b[0] - rho_a[0]) + std::sin(psi) * (x_b[1] - rho_a[1]));
+      EXPECT_NEAR(g_lin + dg, exact, 1e-14) << "psi " << psi << ", phi " << phi;
+      if (phi == psi) {
+        EXPECT_NEAR(g_lin + dg, l - 2, 1e-14);
+        EXPECT_NEAR((l - 2 - g_lin) / (2 * psi * psi), 1.0, 2 * psi + delta);
+      }
+    }
+  }
+}
+
 Chain3dSettings three_beads() {
   Chain3dSettings s;
   s.n_beads = 3;
@@ -315,6 +364,74 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
 // static frictional contact solution of the same load (solve_shift: the prestress's active-set
 // Newton, Signorini and Tresca-Coulomb on the same node pairs): the same displacement of the
 // middle bead and the same pairs in contact.
+// Finite rotations in the contact gaps (ContactKinematics::finite_rotations, docs/chain.md
+// Sec. 8e), on the 7-bead chain at 20 Pa: the FE contacts' normal forces follow the overlap of the
+// bead centres (exact geometry) as the chain buckles. Hertz, F / F0 = (delta / delta0)^(3/2),
+// holds within 0.08 wherever delta >= 0.3 delta0 (measured 0.056: the centre overlap also holds
+// the beads' own compression and bending between their contacts, and the clamped end beads'
+// centres move, so the overlaps of contacts carrying the same force differ by up to 4 %), no
+// contact carries more than the prestress, and the FE contacts' own separation (no pair in
+// contact) comes within one step of the breach of the centre overlap. The linear kinematics on
+// the same chain leave Hertz by more than 0.5 (the forces nearly double while the overlaps go to
+// 0: the linear rotation's spurious overlap R theta^2 / 2 per bead, 1.66 delta0 at the end).
+TEST(Chain3dDynamics, FiniteRotationContactsFollowTheCentreOverlap) {
+  Chain3dSettings s = three_beads();
+  s.n_beads = 7;
+  s.air_pressure = 20;
+  Chain3dModel m(s);
+  ASSERT_TRUE(m.solve_normal().converged);
+  Chain3dMarchSettings ms;
+  ms.contacts = MarchContacts::active_set;
+  ms.time_step = 5e-6;
+  ms.end_time = 6e-4;
+  ms.output_interval = 5e-6;
+  // the step at the breach opens every pair, one group per iteration (65 iterations measured)
+  ms.max_contact_iterations = 100;
+  // the largest |F/F0 - (delta/delta0)^(3/2)| over the outputs and contacts with delta >= 0.3
+  // delta0
+  const auto off_hertz = [](const Chain3dMarchResult& r) {
+    double worst = 0;
+    for (std::size_t i = 0; i < r.time.size(); ++i)
+      for (std::size_t k = 0; k < r.overlap[i].size(); ++k) {
+        const double d = r.overlap[i][k] / r.overlap[0][k];
+        if (d >= 0.3)
+          worst = std::max(
+              worst, std::abs(r.normal_force[i][k] / r.normal_force[0][k] - std::pow(d, 1.5)));
+      }
+    return worst;
+  };
+  ms.kinematics = ContactKinematics::finite_rotations;
+  const Chain3dMarchResult fin = m.march(ms);
+  ASSERT_FALSE(fin.linear_solver_failed);
+  ASSERT_TRUE(fin.breached);
+  EXPECT_EQ(fin.unconverged_steps, 0u);
+  EXPECT_LT(fin.max_tension_fraction, 1e-9);
+  const double fin_off = off_hertz(fin);
+  EXPECT_LT(fin_off, 0.08);
+  EXPECT_LT(fin.max_normal_force_over_prestress, 1.01);
+  ASSERT_GE(fin.separation_time, 0.0);
+  EXPECT_GE(fin.separation_time, fin.chain_lifetime - ms.time_step);
+  EXPECT_LE(fin.separation_time, fin.chain_lifetime + ms.time_step);
+  ms.kinematics = ContactKinematics::linear;
+  ms.end_time = fin.chain_lifetime;
+  const Chain3dMarchResult lin = m.march(ms);
+  ASSERT_FALSE(lin.linear_solver_failed);
+  const double lin_off = off_hertz(lin);
+  EXPECT_GT(lin_off, 0.5);
+  EXPECT_GT(lin.max_normal_force_over_prestress, 1.5);
+  EXPECT_GT(lin.max_gap_correction_over_overlap, 1.0);
+  std::printf("finite rotations: t_chain %.4e s, separation %.4e s, off Hertz %.3f, largest "
+              "F/F0 %.3f, largest |dg|/delta0 %.2f, %.2f iterations per step, %.1f s; linear "
+              "(to the same time): off Hertz %.3f, largest F/F0 %.3f, largest |dg|/delta0 %.2f\n",
+              fin.chain_lifetime, fin.separation_time, fin_off, fin.max_normal_force_over_prestress,
+              fin.max_gap_correction_over_overlap, double(fin.contact_iterations) / fin.steps,
+              fin.wall_seconds, lin_off, lin.max_normal_force_over_prestress,
+              lin.max_gap_correction_over_overlap);
+  report_measured("chain 3D march, finite rotations: largest |F/F0 - (delta/delta0)^1.5| "
+                  "(h = a/1.5)",
+                  fin_off, 0, 0.08, "Hertz on the centre overlap");
+}
+
 TEST(Chain3dDynamics, SettledActiveSetMarchIsTheStaticFrictionalContact) {
   Chain3dSettings s = three_beads();
   s.cells_per_contact_radius = 2; // h = a/3: rings of pairs to open and close
@@ -406,6 +523,10 @@ TEST(Chain3dDynamics, RefusesWhatItCannotMarch) {
   EXPECT_THROW(m.march(bad), std::invalid_argument);
   bad = Chain3dMarchSettings{};
   bad.newmark_gamma = 0.3;
+  EXPECT_THROW(m.march(bad), std::invalid_argument);
+  bad = Chain3dMarchSettings{};
+  bad.contacts = MarchContacts::frozen; // the frozen ties have no gaps to correct
+  bad.kinematics = ContactKinematics::finite_rotations;
   EXPECT_THROW(m.march(bad), std::invalid_argument);
 }
 
