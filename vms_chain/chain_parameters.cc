@@ -298,12 +298,15 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "system, Sec. 8c); frozen: the pairs in contact at the prestress stay tied "
                     "in all components (valid while none opens or slips; the march reports where "
                     "that ends, Sec. 8b)");
-  prm.declare_entry("contact kinematics", "linear", Patterns::Selection("linear|finite rotations"),
-                    "contacts = active set: linear: the pairs' gaps linear in the displacement "
-                    "about the prestress (along x); finite rotations: the beads' rigid motions "
-                    "(centre translation, rotation about z) taken exactly in every pair's gap, "
-                    "along the current centre line (the linear rotation moves every surface "
-                    "point outward by R theta^2 / 2; Sec. 8e). The bodies stay linear");
+  prm.declare_entry("contact kinematics", "finite rotations",
+                    Patterns::Selection("linear|finite rotations"),
+                    "contacts = active set: finite rotations: the beads' rigid motions (centre "
+                    "translation, rotation about z) taken exactly in every pair's gap, along the "
+                    "current centre line, so that the contact forces follow the overlap of the "
+                    "centres (Sec. 8e; the bodies stay linear); linear: the gaps linear in the "
+                    "displacement about the prestress, along x (the linear rotation moves every "
+                    "surface point outward by R theta^2 / 2, and the forces nearly double by the "
+                    "breach). contacts = frozen is always linear");
   prm.declare_entry("contact iterations", "40", Patterns::Integer(1, 1000),
                     "contacts = active set: the most active-set iterations per time step (a step "
                     "that does not settle in them is counted and the march goes on)");
@@ -594,7 +597,9 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
       prm.get("contacts") == "frozen" ? MarchContacts::frozen : MarchContacts::active_set;
   march_3d.max_contact_iterations = unsigned(prm.get_integer("contact iterations"));
   march_3d.checkpoint_every = unsigned(prm.get_integer("checkpoint interval"));
-  march_3d.kinematics = prm.get("contact kinematics") == "finite rotations"
+  // the frozen ties have no gaps to correct
+  march_3d.kinematics = prm.get("contact kinematics") == "finite rotations" &&
+                                march_3d.contacts == MarchContacts::active_set
                             ? ContactKinematics::finite_rotations
                             : ContactKinematics::linear;
   march_3d.after_breach = 0;
@@ -611,11 +616,6 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
     if (march_3d.end_time / march_3d.time_step > 1e6)
       reject_parameter(file, "Prestress/3D/Lifetime/end time", text(march_3d.end_time),
                        "at most 1e6 time steps (each is an AMG-CG solve)");
-    if (march_3d.kinematics == ContactKinematics::finite_rotations &&
-        march_3d.contacts != MarchContacts::active_set)
-      reject_parameter(file, "Prestress/3D/Lifetime/contact kinematics", "finite rotations",
-                       "linear with Prestress/3D/Lifetime/contacts = frozen (finite rotations "
-                       "need the active set)");
     if (chain3d.supports != EndSupport3d::clamped)
       reject_parameter(file, "Prestress/3D/Lifetime/march", "true",
                        "only with Prestress/3D/end supports = clamped");

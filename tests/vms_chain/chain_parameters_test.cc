@@ -217,6 +217,19 @@ TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
             MarchContacts::frozen);
   EXPECT_THROW(parse({"Prestress/3D/Lifetime/contacts=tied"}, lifetime), InputError);
   EXPECT_THROW(parse({"Prestress/3D/Lifetime/contact iterations=0"}, lifetime), InputError);
+  // finite rotations by default; linear on request; the frozen ties are always linear
+  EXPECT_EQ(p.march_3d.kinematics, ContactKinematics::finite_rotations);
+  EXPECT_EQ(
+      parse({"Prestress/3D/Lifetime/contact kinematics=linear"}, lifetime).march_3d.kinematics,
+      ContactKinematics::linear);
+  EXPECT_EQ(parse({"Prestress/3D/Lifetime/contacts=frozen"}, lifetime).march_3d.kinematics,
+            ContactKinematics::linear);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/contact kinematics=exact"}, lifetime), InputError);
+  EXPECT_EQ(p.march_3d.checkpoint_every, 10u);
+  EXPECT_EQ(
+      parse({"Prestress/3D/Lifetime/checkpoint interval=0"}, lifetime).march_3d.checkpoint_every,
+      0u);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/checkpoint interval=-1"}, lifetime), InputError);
   EXPECT_FALSE(parse({"Prestress/model=3d", "Friction/law=coulomb"}).lifetime_3d); // off by default
   const auto refused = [&](const std::vector<std::string>& o, const std::string& entry) {
     try {

@@ -160,6 +160,11 @@ TEST(ChainRun, ThreeDimensionalChainLifetimeMarch) {
   // the contacts by active set (the default): every step settles, and the prestress's pairs in
   // contact (6 per contact at this mesh) are the first row's
   EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_contacts_active_set"), 1);
+  // finite rotations in the gaps (the case file's, and the default): run.json says so and gives
+  // the largest rigid-motion part of a gap and the largest normal force
+  EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_contact_kinematics_finite_rotations"), 1);
+  EXPECT_GE(json_figure(out / "run.json", "3d_lifetime_max_gap_correction_over_overlap"), 0);
+  EXPECT_GE(json_figure(out / "run.json", "3d_lifetime_max_normal_force_over_prestress"), 0.99);
   EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_unconverged_steps"), 0);
   EXPECT_GE(json_figure(out / "run.json", "3d_lifetime_contact_iterations_per_step"), 1);
   EXPECT_EQ(rows[0][1 + 3 * 4 + 4 * 3], 6);
