@@ -70,7 +70,7 @@ struct Chain3dMarchState;
 
 struct Chain3dMarchSettings {
   MarchContacts contacts = MarchContacts::active_set;
-  unsigned max_contact_iterations = 40;                     // active_set: per time step
+  unsigned max_contact_iterations = 100;                    // active_set: per time step
   ContactKinematics kinematics = ContactKinematics::linear; // active_set only
   double time_step = 1e-6;                                  // dt [s]
   double end_time = 1e-3;                                   // [s]

@@ -307,9 +307,11 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "displacement about the prestress, along x (the linear rotation moves every "
                     "surface point outward by R theta^2 / 2, and the forces nearly double by the "
                     "breach). contacts = frozen is always linear");
-  prm.declare_entry("contact iterations", "40", Patterns::Integer(1, 1000),
+  prm.declare_entry("contact iterations", "100", Patterns::Integer(1, 1000),
                     "contacts = active set: the most active-set iterations per time step (a step "
-                    "that does not settle in them is counted and the march goes on)");
+                    "that does not settle in them is counted and the march goes on; the step at "
+                    "the breach, where every pair opens, takes up to about 65 with finite "
+                    "rotations)");
   prm.declare_entry("checkpoint interval", "10", Patterns::Integer(0),
                     "steps between the march's checkpoints (checkpoints/, the newest two kept; "
                     "one is also written at the march's end and on SIGINT/SIGTERM); continue "

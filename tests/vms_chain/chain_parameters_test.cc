@@ -212,7 +212,7 @@ TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
   EXPECT_TRUE(p.march_3d.geometric_stiffness);
   EXPECT_TRUE(p.compare_march_with_rigid_beads);
   EXPECT_EQ(p.march_3d.contacts, MarchContacts::active_set); // the default
-  EXPECT_EQ(p.march_3d.max_contact_iterations, 40u);
+  EXPECT_EQ(p.march_3d.max_contact_iterations, 100u);
   EXPECT_EQ(parse({"Prestress/3D/Lifetime/contacts=frozen"}, lifetime).march_3d.contacts,
             MarchContacts::frozen);
   EXPECT_THROW(parse({"Prestress/3D/Lifetime/contacts=tied"}, lifetime), InputError);
