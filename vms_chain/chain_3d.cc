@@ -440,7 +440,7 @@ struct Chain3dModel::Impl {
     DoFTools::make_hanging_node_constraints(dof, hanging);
     hanging.close();
     const IndexSet surface = DoFTools::extract_boundary_dofs(dof, ComponentMask(), {surface_id});
-    const double r_cand = std::max(2.5 * a_hertz, a_hertz + 4 * h_target);
+    const double r_cand = std::max(s.candidate_radius * a_hertz, a_hertz + 4 * h_target);
     // nodes by (bead, side): side +1 near the +x pole, -1 near the -x pole
     std::map<types::global_dof_index, Node> nodes_plus, nodes_minus;
     std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
@@ -463,6 +463,15 @@ struct Chain3dModel::Impl {
     const double tol = 1e-9 * s.radius;
     std::vector<const Node*> minus_list;
     for (const auto& [d, n] : nodes_minus) minus_list.push_back(&n);
+    // the -x side's nodes sorted by (bead, y), so that a node's mirror image is found by
+    // bisection (the candidates grow as the candidate radius squared)
+    std::vector<const Node*> by_y = minus_list;
+    const auto before = [&](const Node* n, unsigned bead, double y) {
+      const unsigned b = dof_bead[n->d[0]];
+      return b != bead ? b < bead : n->p[1] < y;
+    };
+    std::sort(by_y.begin(), by_y.end(),
+              [&](const Node* l, const Node* r) { return before(l, dof_bead[r->d[0]], r->p[1]); });
     for (const auto& [d, na] : nodes_plus) {
       const unsigned k = dof_bead[na.d[0]];
       if (k + 1 >= s.n_beads) {
@@ -480,10 +489,12 @@ struct Chain3dModel::Impl {
       }
       const double xm = 2 * mid_plane(k) - na.p[0];
       const Node* match = nullptr;
-      for (const Node* nb : minus_list)
-        if (dof_bead[nb->d[0]] == k + 1 && std::abs(nb->p[0] - xm) < tol &&
-            std::abs(nb->p[1] - na.p[1]) < tol && std::abs(nb->p[2] - na.p[2]) < tol) {
-          match = nb;
+      auto it = std::lower_bound(by_y.begin(), by_y.end(), na.p[1] - tol,
+                                 [&](const Node* n, double y) { return before(n, k + 1, y); });
+      for (; it != by_y.end() && dof_bead[(*it)->d[0]] == k + 1 && (*it)->p[1] < na.p[1] + tol;
+           ++it)
+        if (std::abs((*it)->p[0] - xm) < tol && std::abs((*it)->p[2] - na.p[2]) < tol) {
+          match = *it;
           break;
         }
       if (!match)

@@ -85,7 +85,11 @@ struct Chain3dSettings {
   unsigned degree = 1;                 // FE_Q degree and mapping degree (1 or 2)
   double cells_per_contact_radius = 4; // a_Hertz / h at the contact
   double zone_radius = 1.25;           // the uniform zone, in a_Hertz
-  double air_pressure = 0;             // Delta p on the lower (y < 0) half of every bead [Pa]
+  // the contact node pairs considered (open or closed) reach this far from the contact point,
+  // in a_Hertz, and at least a_Hertz + 4 h: a rolling contact moves over the material by half
+  // the beads' relative rotation times R (docs/chain.md Sec. 8e)
+  double candidate_radius = 2.5;
+  double air_pressure = 0; // Delta p on the lower (y < 0) half of every bead [Pa]
   // the air force along y on each bead [N] (whole bead; empty: air_pressure on every bead): bead
   // k's lower half then carries the pressure whose net force on the discrete surface is exactly
   // that force, the air flow's (Air load/model = cross flow); air_pressure stays the drive

@@ -282,6 +282,11 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("zone radius", "1.25", Patterns::Double(0.5, 10),
                     "the uniform zone around each contact point, in a_Hertz; the cells grow "
                     "linearly beyond it");
+  prm.declare_entry("candidate radius", "2.5", Patterns::Double(1.5, 20),
+                    "the contact node pairs that may open and close reach this far from each "
+                    "contact point, in a_Hertz (and at least a_Hertz + 4 h). A rolling contact "
+                    "moves over the beads' surfaces by R |theta_b - theta_a| / 2: the lifetime "
+                    "march needs about 4 by the breach (Sec. 8e)");
   prm.declare_entry("study resolutions", "1:1, 1:2, 1:4, 2:1, 2:2",
                     Patterns::List(Patterns::Anything()),
                     "Accuracy study with model = 3d: degree:cells per contact radius, two beads");
@@ -567,6 +572,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
   cross_flow_traction_3d = prm.get("cross-flow load") == "traction";
   chain3d.cells_per_contact_radius = prm.get_double("cells per contact radius");
   chain3d.zone_radius = prm.get_double("zone radius");
+  chain3d.candidate_radius = prm.get_double("candidate radius");
   chain3d.supports =
       prm.get("end supports") == "walls" ? EndSupport3d::walls : EndSupport3d::clamped;
   chain3d.wall_friction = chain3d.friction;

@@ -230,6 +230,10 @@ TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
       parse({"Prestress/3D/Lifetime/checkpoint interval=0"}, lifetime).march_3d.checkpoint_every,
       0u);
   EXPECT_THROW(parse({"Prestress/3D/Lifetime/checkpoint interval=-1"}, lifetime), InputError);
+  // the contact candidates reach 4 a_Hertz in the lifetime case (2.5 by default)
+  EXPECT_DOUBLE_EQ(p.chain3d.candidate_radius, 4);
+  EXPECT_DOUBLE_EQ(parse({"Prestress/model=3d"}).chain3d.candidate_radius, 2.5);
+  EXPECT_THROW(parse({"Prestress/3D/candidate radius=1"}, lifetime), InputError);
   EXPECT_FALSE(parse({"Prestress/model=3d", "Friction/law=coulomb"}).lifetime_3d); // off by default
   const auto refused = [&](const std::vector<std::string>& o, const std::string& entry) {
     try {
