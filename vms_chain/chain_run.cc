@@ -1276,14 +1276,18 @@ void ChainRun::read_restart(const std::string& dir) {
   }
   // the settings it can be checked against before the chain is built (the rest: Chain3dModel)
   const Chain3dMarchSettings& m = p_.march_3d;
-  if (resume_->time_step != m.time_step || resume_->newmark_gamma != m.newmark_gamma ||
-      resume_->output_interval != m.output_interval || resume_->contacts != int(m.contacts) ||
-      resume_->geometric_stiffness != m.geometric_stiffness ||
-      resume_->kinematics != int(m.kinematics))
-    throw InputError(resume_file_, "checkpoint", "time step " + num(resume_->time_step),
-                     "a checkpoint of the march of " + dir +
-                         "/parameters.prm (its time step, Newmark gamma, output interval, "
-                         "contacts, contact kinematics and geometric stiffness)");
+  const auto check = [&](const char* entry, double was, double is) {
+    if (was != is)
+      throw InputError(resume_file_, std::string("checkpoint: Prestress/3D/Lifetime/") + entry,
+                       num(was), num(is) + ", as in " + dir + "/parameters.prm");
+  };
+  check("time step", resume_->time_step, m.time_step);
+  check("newmark gamma", resume_->newmark_gamma, m.newmark_gamma);
+  check("output interval", resume_->output_interval, m.output_interval);
+  check("contacts (0 frozen, 1 active set)", resume_->contacts, int(m.contacts));
+  check("contact kinematics (0 linear, 1 finite rotations)", resume_->kinematics,
+        int(m.kinematics));
+  check("geometric stiffness (0/1)", resume_->geometric_stiffness, m.geometric_stiffness);
 }
 
 int ChainRun::execute() {
@@ -1306,7 +1310,8 @@ int ChainRun::execute() {
     RunDirectory::check_usable(cl_.restart_dir, RunDirectory::Policy::restart);
     file = cl_.restart_dir + "/parameters.prm";
     for (const std::string& o : cl_.overrides) {
-      const std::string entry = o.substr(0, o.find('='));
+      std::string entry = o.substr(0, o.find('='));
+      entry.erase(entry.find_last_not_of(" \t") + 1);
       if (entry != "Prestress/3D/Lifetime/end time" &&
           entry != "Prestress/3D/Lifetime/checkpoint interval")
         throw InputError("command line", "--set", o,
