@@ -1261,7 +1261,7 @@ struct Chain3dModel::Impl {
     // The part of every pair's gap the linear kinematics leave out (rigid_motion_gap_correction):
     // dg[i] from the beads' rigid motions, the centres' displacement (prestress and increment)
     // and the rotation about z at the centre, theta_k = 1/2 (du_y/dx - du_x/dy), a linear
-    // functional of w (the shape function gradients at the centre, as `record` evaluates it).
+    // functional of w (the shape function gradients at the centre; `record` reports it too).
     // finite_rotations puts it into the ties and the Signorini condition; both report it.
     const bool finite = ms.kinematics == ContactKinematics::finite_rotations;
     std::vector<std::vector<std::pair<types::global_dof_index, double>>> rotation_of(s.n_beads);
@@ -1365,14 +1365,10 @@ struct Chain3dModel::Impl {
       const auto ctr = centres_now();
       out.time.push_back(t);
       out.centre_displacement.push_back(ctr);
-      Vector<double> u(prestress_solution);
-      u += w;
-      std::vector<double> rot(s.n_beads);
-      for (unsigned k = 0; k < s.n_beads; ++k) {
-        std::vector<Tensor<1, 3>> g(3);
-        VectorTools::point_gradient(mapping, dof, u, Point<3>(centre(k), 0, 1e-6 * s.radius), g);
-        rot[k] = 0.5 * (g[1][0] - g[0][1]);
-      }
+      std::vector<double> rot(s.n_beads, 0.0);
+      for (unsigned k = 0; k < s.n_beads; ++k)
+        for (const auto& [d, coef] : rotation_of[k])
+          rot[k] += coef * (prestress_solution(d) + w(d));
       out.centre_rotation.push_back(rot);
       out.overlap.push_back(overlaps(ctr));
       out.normal_force.push_back(fn);
@@ -1464,10 +1460,17 @@ struct Chain3dModel::Impl {
       mb.vmult(f_step, zn);
       f_step += fb;
       bool settled = false;
+      bool next_ready = false; // dg_next holds the corrections of the current w_new
       for (unsigned it = 0; it < ms.max_contact_iterations && !settled; ++it) {
         // finite rotations: the gaps' rigid-motion part from the last iterate (the predictor
         // first), a fixed point with the active set
-        if (finite) gap_corrections(w_new, dg);
+        if (finite) {
+          if (next_ready)
+            dg.swap(dg_next);
+          else
+            gap_corrections(w_new, dg);
+          next_ready = false;
+        }
         const std::vector<DofTie> ties = ties_of_state();
         if (rebuild) {
           rebuild_amg(ties);
@@ -1546,6 +1549,7 @@ struct Chain3dModel::Impl {
         // finite rotations: settled also when the gaps' rigid-motion part has stopped moving
         if (finite && !changed) {
           gap_corrections(w_new, dg_next);
+          next_ready = true;
           for (std::size_t i = 0; i < pairs.size() && !changed; ++i)
             changed = std::abs(dg_next[i] - dg[i]) > 1e-4 * s.overlap;
         }
