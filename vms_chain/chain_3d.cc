@@ -32,6 +32,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -103,6 +104,9 @@ struct Node {
 };
 
 enum class PairState : char { open, stick, slip };
+// one (sub)step of the march's active set: settled, not settled in the iterations allowed, run
+// away (Chain3dMarchSettings::max_step_cuts), or a linear solve failed
+enum class StepOutcome { settled, unsettled, runaway, solver_failed };
 
 struct ContactPair {
   unsigned contact; // between beads contact and contact + 1; walls: N - 1 (-x end), N (+x end)
@@ -1408,11 +1412,26 @@ struct Chain3dModel::Impl {
     // by the AMG of the tie set it was last built for; it is rebuilt (the tied matrix assembled
     // anew) when a step's first solve takes more than 1.5 times the iterations of the first step's
     // first solve after the last build.
-    TrilinosWrappers::SparseMatrix a_base;
-    if (update) {
-      a_base.copy_from(kb);
-      a_base.add(c0, mb);
-    }
+    // The cutback (Chain3dMarchSettings::max_step_cuts): Newmark's coefficients and the base
+    // matrix of the step size dt / 2^depth, built when first needed (depth 0: dt)
+    struct StepScheme {
+      double h = 0, c0 = 0, c1 = 0, c2 = 0;
+      TrilinosWrappers::SparseMatrix a_base;
+    };
+    std::vector<std::unique_ptr<StepScheme>> schemes(ms.max_step_cuts + 1);
+    const auto scheme = [&](unsigned depth) -> const StepScheme& {
+      auto& sc = schemes[depth];
+      if (!sc) {
+        sc = std::make_unique<StepScheme>();
+        sc->h = dt / double(1u << depth);
+        sc->c0 = 1 / (nm.beta * sc->h * sc->h);
+        sc->c1 = 1 / (nm.beta * sc->h);
+        sc->c2 = c2;
+        sc->a_base.copy_from(kb);
+        sc->a_base.add(sc->c0, mb);
+      }
+      return *sc;
+    };
     const double c_scale = s.youngs_modulus / h_target; // the active set's constant (solve_state)
     const auto z_free = [&](const ContactPair& p) {
       return !base.is_constrained(p.b.d[2]) && !base.is_constrained(p.a.d[2]);
@@ -1454,9 +1473,15 @@ struct Chain3dModel::Impl {
     };
     Vector<double> f_step(dof.n_dofs()), f_pairs(dof.n_dofs()), a_new(dof.n_dofs());
     std::vector<double> lambda_now(pairs.size()); // the pairs' total normal force, this iterate
-    // z = c0 w_n + c1 v_n + c2 a_n; w_new enters as the first guess and leaves as w_{n+1}, the
-    // states as those of w_{n+1}. false: a linear solve failed
-    const auto contact_step = [&](const Vector<double>& zn) {
+    // z = c0 w_n + c1 v_n + c2 a_n of the step scheme sc; w_new enters as the first guess and
+    // leaves as w_{n+1}, the states as those of w_{n+1}. A runaway: a force that is not finite
+    // (returned at once, the states left as they are), or a step that ends with a gap's
+    // rigid-motion part beyond R / 20 (a rotation of about 0.3 rad, where this march's rotations
+    // stay below 0.02; the iterates of the step that opens a contact may pass it on the way).
+    // The AMG's rebuild rule watches the steps of size dt only (first_level)
+    const double runaway_gap = 0.05 * s.radius;
+    const auto contact_step = [&](const Vector<double>& zn, const StepScheme& sc,
+                                  bool first_level) {
       mb.vmult(f_step, zn);
       f_step += fb;
       bool settled = false;
@@ -1492,22 +1517,22 @@ struct Chain3dModel::Impl {
           } else if (state[i] == PairState::slip)
             load(1, slip_force[i] - prestress_tau[i]);
         }
-        const TiedOperator<TrilinosWrappers::SparseMatrix> op(a_base, ties);
+        const TiedOperator<TrilinosWrappers::SparseMatrix> op(sc.a_base, ties);
         op.condense_rhs(f_pairs, rhs);
         base.set_zero(rhs);
         base.set_zero(w_new);
         op.restrict(w_new);
-        if (!solve(op)) return false;
+        if (!solve(op)) return StepOutcome::solver_failed;
         const unsigned its = control.last_step();
-        if (it == 0 && reference_iterations == 0)
+        if (first_level && it == 0 && reference_iterations == 0)
           reference_iterations = std::max(its, 10u);
-        else if (it == 0 && 2 * its > 3 * reference_iterations)
+        else if (first_level && it == 0 && 2 * its > 3 * reference_iterations)
           rebuild = true;
         op.expand(w_new);
         base.distribute(w_new);
         ++out.contact_iterations;
         // the total contact forces on b: the prestress's and the step's reaction
-        a_new.equ(c0, w_new);
+        a_new.equ(sc.c0, w_new);
         a_new.add(-1.0, zn);
         kb.vmult(reaction, w_new);
         mb.vmult_add(reaction, a_new);
@@ -1519,6 +1544,7 @@ struct Chain3dModel::Impl {
           lambda_now[i] = prestress_lambda[i] + reaction(pairs[i].b.d[0]);
           lmax = std::max(lmax, std::abs(lambda_now[i]));
         }
+        if (!std::isfinite(lmax)) return StepOutcome::runaway;
         bool changed = false;
         for (std::size_t i = 0; i < pairs.size(); ++i) {
           const ContactPair& p = pairs[i];
@@ -1555,12 +1581,61 @@ struct Chain3dModel::Impl {
         }
         settled = !changed;
       }
-      if (!settled) ++out.unconverged_steps;
       for (std::size_t i = 0; i < pairs.size(); ++i) {
         rel_y[i] = w_new(pairs[i].b.d[1]) - w_new(pairs[i].a.d[1]);
         rel_z[i] = w_new(pairs[i].b.d[2]) - w_new(pairs[i].a.d[2]);
       }
-      return true;
+      if (finite) {
+        gap_corrections(w_new, dg_next);
+        for (const double g : dg_next)
+          if (!(std::abs(g) <= runaway_gap)) return StepOutcome::runaway;
+      }
+      return settled ? StepOutcome::settled : StepOutcome::unsettled;
+    };
+    // Newmark of the step size h (coefficients c0, c1, c2): z = c0 w_n + c1 v_n + c2 a_n and the
+    // solves' first guess, the Taylor predictor w_n + h v_n + h^2/2 a_n; then, with w_new the
+    // solution, a_{n+1} = c0 (w_{n+1} - w_n) - c1 v_n - c2 a_n and
+    // v_{n+1} = v_n + h ((1 - gamma) a_n + gamma a_{n+1})
+    const auto newmark_predict = [&](double h, double c0h, double c1h, double c2h) {
+      z.equ(c0h, w);
+      z.add(c1h, v, c2h, acc);
+      w_new = w;
+      w_new.add(h, v, 0.5 * h * h, acc);
+    };
+    const auto newmark_update = [&](double h, double c0h, double c1h, double c2h) {
+      z = w_new;
+      z -= w;
+      z *= c0h;
+      z.add(-c1h, v, -c2h, acc); // a_{n+1}
+      v.add(h * (1 - nm.gamma), acc, h * nm.gamma, z);
+      acc = z;
+      w = w_new;
+      out.smallest_time_step =
+          out.smallest_time_step > 0 ? std::min(out.smallest_time_step, h) : h;
+    };
+    // one step of size dt / 2^depth by the active set; with the cutback, a step that does not
+    // settle or runs away is done again from its start as two steps of half its size
+    const auto advance = [&](const auto& self, unsigned depth) -> StepOutcome {
+      const StepScheme& sc = scheme(depth);
+      newmark_predict(sc.h, sc.c0, sc.c1, sc.c2);
+      const bool can_cut = depth < ms.max_step_cuts;
+      std::vector<PairState> state_0;
+      std::vector<double> slip_0, rel_y_0, rel_z_0;
+      if (can_cut) state_0 = state, slip_0 = slip_force, rel_y_0 = rel_y, rel_z_0 = rel_z;
+      const StepOutcome o = contact_step(z, sc, depth == 0);
+      if (o == StepOutcome::solver_failed || (o == StepOutcome::runaway && !can_cut)) return o;
+      if (o != StepOutcome::settled && can_cut) {
+        state = state_0, slip_force = slip_0, rel_y = rel_y_0, rel_z = rel_z_0;
+        if (depth == 0) ++out.cut_steps;
+        for (int half = 0; half < 2; ++half) {
+          const StepOutcome oh = self(self, depth + 1);
+          if (oh == StepOutcome::solver_failed || oh == StepOutcome::runaway) return oh;
+        }
+        return StepOutcome::settled;
+      }
+      if (o == StepOutcome::unsettled) ++out.unconverged_steps;
+      newmark_update(sc.h, sc.c0, sc.c1, sc.c2);
+      return o;
     };
     const unsigned n_steps = unsigned(std::ceil(ms.end_time / dt - 1e-9));
     double t_stop = from && out.breached ? std::min(ms.end_time, from->stop_time) : ms.end_time;
@@ -1591,28 +1666,22 @@ struct Chain3dModel::Impl {
     for (unsigned step = (from ? from->step : 0) + 1; step <= n_steps; ++step) {
       const double t = step * dt;
       // Newmark: (K + K_G + c0 M) w_{n+1} = f + M (c0 w_n + c1 v_n + c2 a_n)
-      z.equ(c0, w);
-      z.add(c1, v, c2, acc);
-      // the first guess of the solves: the Taylor predictor w_n + dt v_n + dt^2/2 a_n
-      w_new = w;
-      w_new.add(dt, v, 0.5 * dt * dt, acc);
       if (update) {
-        if (!contact_step(z)) break;
+        const StepOutcome o = advance(advance, 0);
+        if (o == StepOutcome::solver_failed) break;
+        if (o == StepOutcome::runaway) {
+          out.diverged = true;
+          break;
+        }
       } else {
+        newmark_predict(dt, c0, c1, c2);
         mc.vmult(rhs, z);
         rhs += fc;
         c.set_zero(rhs);
         if (!solve(a_eff)) break;
         c.distribute(w_new);
+        newmark_update(dt, c0, c1, c2);
       }
-      // a_{n+1} = c0 (w_{n+1} - w_n) - c1 v_n - c2 a_n;  v_{n+1} = v_n + dt ((1-g) a_n + g a_{n+1})
-      z = w_new;
-      z -= w;
-      z *= c0;
-      z.add(-c1, v, -c2, acc); // a_{n+1}
-      v.add(dt * (1 - nm.gamma), acc, dt * nm.gamma, z);
-      acc = z;
-      w = w_new;
       out.steps = step;
       contact_forces(t);
       note_gap_corrections();

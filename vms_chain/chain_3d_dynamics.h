@@ -71,6 +71,12 @@ struct Chain3dMarchState;
 struct Chain3dMarchSettings {
   MarchContacts contacts = MarchContacts::active_set;
   unsigned max_contact_iterations = 100;                    // active_set: per time step
+  // active_set: a step whose contacts do not settle in max_contact_iterations, or run away (a
+  // gap's rigid-motion part beyond R / 20, or a force that is not finite), is done again as two
+  // steps of half the size, down to time_step / 2^max_step_cuts (0: never; the cutback of
+  // implicit contact codes). Outputs, checkpoints and the breach stay on the multiples of
+  // time_step. A runaway at the smallest step ends the march (Chain3dMarchResult::diverged)
+  unsigned max_step_cuts = 3;
   ContactKinematics kinematics = ContactKinematics::linear; // active_set only
   double time_step = 1e-6;                                  // dt [s]
   double end_time = 1e-3;                                   // [s]
@@ -121,6 +127,12 @@ struct Chain3dMarchResult {
   int separation_contact = -1;
   unsigned long contact_iterations = 0; // active_set: the active-set iterations of all steps
   unsigned unconverged_steps = 0;       // active_set: steps whose active set did not settle in time
+                                        // (at the smallest step size max_step_cuts allows)
+  unsigned cut_steps = 0;           // active_set: steps done in pieces (max_step_cuts)
+  double smallest_time_step = 0;    // the smallest (sub)step taken [s]
+  // active_set: the contacts ran away even at the smallest step: the march stopped after `steps`
+  // steps, and no t_chain is given (breached stays false)
+  bool diverged = false;
   unsigned amg_rebuilds = 0;            // active_set: AMG hierarchies built after the first
   bool breached = false;
   double chain_lifetime = -1; // t_chain [s]

@@ -314,9 +314,16 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "breach). contacts = frozen is always linear");
   prm.declare_entry("contact iterations", "100", Patterns::Integer(1, 1000),
                     "contacts = active set: the most active-set iterations per time step (a step "
-                    "that does not settle in them is counted and the march goes on; the step at "
-                    "the breach, where every pair opens, takes up to about 65 with finite "
-                    "rotations)");
+                    "that does not settle in them is cut back, see step cuts; at the smallest "
+                    "step it is counted and the march goes on; the step at the breach, where "
+                    "every pair opens, takes up to about 65 with finite rotations)");
+  prm.declare_entry("step cuts", "3", Patterns::Integer(0, 10),
+                    "contacts = active set: a step whose contacts do not settle in the contact "
+                    "iterations, or run away (a rotation of about 0.3 rad in one step, a force "
+                    "that is not finite), is done again as two steps of half the size, down to "
+                    "time step / 2^(step cuts); 0: never. Outputs, checkpoints and the breach stay "
+                    "on the multiples of the time step. A runaway at the smallest step ends the "
+                    "run with exit code 3 and no t_chain");
   prm.declare_entry("checkpoint interval", "10", Patterns::Integer(0),
                     "steps between the march's checkpoints (checkpoints/, the newest two kept; "
                     "one is also written at the march's end and on SIGINT/SIGTERM); continue "
@@ -605,6 +612,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
       prm.get("contacts") == "frozen" ? MarchContacts::frozen : MarchContacts::active_set;
   march_3d.max_contact_iterations = unsigned(prm.get_integer("contact iterations"));
   march_3d.checkpoint_every = unsigned(prm.get_integer("checkpoint interval"));
+  march_3d.max_step_cuts = unsigned(prm.get_integer("step cuts"));
   // the frozen ties have no gaps to correct
   march_3d.kinematics = prm.get("contact kinematics") == "finite rotations" &&
                                 march_3d.contacts == MarchContacts::active_set

@@ -708,6 +708,16 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
               << num(r.steps * p_.march_3d.time_step) << " s\n";
     return exit_numerical_instability;
   }
+  if (r.diverged) {
+    std::cerr << "airgrain-chain: the contacts of the 3D lifetime march ran away in the step after "
+                 "t = "
+              << num(r.steps * p_.march_3d.time_step) << " s, even at the smallest step "
+              << num(p_.march_3d.time_step / double(1u << p_.march_3d.max_step_cuts))
+              << " s; lower Prestress/3D/Lifetime/time step (now " << num(p_.march_3d.time_step)
+              << " s) or allow more Prestress/3D/Lifetime/step cuts (now "
+              << p_.march_3d.max_step_cuts << "). lifetime_3d.csv holds the outputs up to there\n";
+    return exit_numerical_instability;
+  }
   {
     auto sc = timers_.scope(t_out);
     std::vector<std::vector<Vec3>> shown; // from the prestressed state, for the picture
@@ -740,6 +750,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   figure("3d_lifetime_contact_iterations_per_step", contact_iterations_per_step);
   figure("3d_lifetime_unconverged_steps", r.unconverged_steps);
   figure("3d_lifetime_amg_rebuilds", r.amg_rebuilds);
+  figure("3d_lifetime_cut_steps", r.cut_steps);
+  figure("3d_lifetime_smallest_time_step_s", r.smallest_time_step);
   // the prestress's P-Delta amplification of the air load's static deflection (the middle bead,
   // against the K-only static solve of the air load): A = 1 / (1 - P / P_cr) for a load that
   // deflects the chain in its buckling mode (Southwell)
@@ -770,7 +782,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   if (!cl_.quiet && p_.march_3d.contacts == MarchContacts::active_set)
     std::cerr << "3d lifetime: active set " << num(contact_iterations_per_step)
               << " iterations per step, " << r.unconverged_steps << " steps unsettled, "
-              << r.amg_rebuilds << " AMG rebuilds; "
+              << r.amg_rebuilds << " AMG rebuilds, " << r.cut_steps
+              << " steps cut (smallest " << num(r.smallest_time_step) << " s); "
               << (r.separation_time >= 0
                       ? "contact " + std::to_string(r.separation_contact + 1) +
                             " without a pair in contact at " + num(r.separation_time) + " s"

@@ -94,6 +94,8 @@ void write_march_checkpoint(const std::string& path, const Chain3dMarchState& st
       {"separation_contact", r.separation_contact},
       {"contact_iterations", double(r.contact_iterations)},
       {"unconverged_steps", r.unconverged_steps},
+      {"cut_steps", r.cut_steps},
+      {"smallest_time_step", r.smallest_time_step},
       {"amg_rebuilds", r.amg_rebuilds},
       {"breached", r.breached},
       {"chain_lifetime", r.chain_lifetime},
@@ -193,6 +195,9 @@ Chain3dMarchState read_march_checkpoint(const std::string& path) {
     return f.has_attribute(std::string("result_") + name) ? fig(name) : 0.0;
   };
   r.max_gap_correction_over_overlap = fig_or_0("max_gap_correction_over_overlap");
+  // written since the cutback (0 in the checkpoints before)
+  r.cut_steps = unsigned(fig_or_0("cut_steps"));
+  r.smallest_time_step = fig_or_0("smallest_time_step");
   r.max_normal_force_over_prestress = fig_or_0("max_normal_force_over_prestress");
   r.max_tension_fraction = fig("max_tension_fraction");
   r.max_rolling_moment_ratio = fig("max_rolling_moment_ratio");

@@ -12,6 +12,8 @@ airgrain_add_test(chain_flow_accuracy_study_test slow SOURCES flow_accuracy_stud
 airgrain_add_test(chain_3d_test validation SOURCES chain_3d_test.cc mpi_main.cc LIBS airgrain_chain)
 airgrain_add_test(chain_3d_dynamics_test validation SOURCES chain_3d_dynamics_test.cc mpi_main.cc LIBS airgrain_chain)
 airgrain_add_test(chain_march_checkpoint_test validation SOURCES march_checkpoint_test.cc mpi_main.cc LIBS airgrain_chain)
+airgrain_add_test(chain_3d_hard_cases_test validation SOURCES chain_3d_hard_cases_test.cc mpi_main.cc LIBS airgrain_chain)
+airgrain_add_test(chain_3d_step_cuts_test slow SOURCES chain_3d_step_cuts_test.cc mpi_main.cc LIBS airgrain_chain)
 airgrain_add_test(tied_operator_test unit SOURCES tied_operator_test.cc LIBS airgrain_chain)
 airgrain_add_test(sphere_traction_test unit SOURCES sphere_traction_test.cc LIBS airgrain_chain)
 airgrain_add_test(chain_3d_stiffness_study_test slow SOURCES chain_3d_stiffness_study_test.cc mpi_main.cc LIBS airgrain_chain)

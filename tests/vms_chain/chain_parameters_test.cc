@@ -217,6 +217,11 @@ TEST(ChainParameters, ThreeDimensionalLifetimeMarch) {
             MarchContacts::frozen);
   EXPECT_THROW(parse({"Prestress/3D/Lifetime/contacts=tied"}, lifetime), InputError);
   EXPECT_THROW(parse({"Prestress/3D/Lifetime/contact iterations=0"}, lifetime), InputError);
+  // the cutback: 3 halvings by default, 0 (none) to 10
+  EXPECT_EQ(p.march_3d.max_step_cuts, 3u);
+  EXPECT_EQ(parse({"Prestress/3D/Lifetime/step cuts=0"}, lifetime).march_3d.max_step_cuts, 0u);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/step cuts=11"}, lifetime), InputError);
+  EXPECT_THROW(parse({"Prestress/3D/Lifetime/step cuts=-1"}, lifetime), InputError);
   // finite rotations by default; linear on request; the frozen ties are always linear
   EXPECT_EQ(p.march_3d.kinematics, ContactKinematics::finite_rotations);
   EXPECT_EQ(

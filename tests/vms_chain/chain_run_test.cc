@@ -249,6 +249,25 @@ TEST(ChainRun, ThreeDimensionalLifetimeMarchResumesFromItsCheckpoint) {
   fs::remove_all(piece);
 }
 
+// A march whose contacts run away (dt = t_chain / 4 without the cutback, docs/chain.md Sec. 8f:
+// the third step's fixed point does not settle and its gaps' rigid-motion part grows without
+// bound) ends with exit code 3 (numerical instability) and no t_chain, and keeps the outputs
+// before the runaway: t = 0, 80 and 160 us.
+TEST(ChainRun, ThreeDimensionalLifetimeMarchThatRunsAwayStopsWithExitCodeThree) {
+  const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_runaway_test";
+  fs::remove_all(out);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
+  EXPECT_EQ(run(scene + " --output " + out.string() + " --set \"Chain/number of beads=5\"" +
+                " --set \"Prestress/3D/cells per contact radius=1\"" +
+                " --set \"Prestress/3D/Lifetime/time step=8e-5\"" +
+                " --set \"Prestress/3D/Lifetime/step cuts=0\"" +
+                " --set \"Prestress/3D/Lifetime/contact iterations=40\"" +
+                " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\""),
+            3);
+  EXPECT_EQ(csv_rows(out / "lifetime_3d.csv").size(), 3u);
+  fs::remove_all(out);
+}
+
 // The 3D chain under the forces of the air flow across it (Air load/model = cross flow with
 // Prestress/model = 3d, docs/chain.md §8): the FE chain carries exactly the flow's per-bead
 // forces (bead_air_force.csv), and the middle bead of three is held by its two contacts (static
