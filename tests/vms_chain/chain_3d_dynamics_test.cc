@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/measured.h"
+#include "tests/vms_chain/rigid_beads.h"
 #include "vms_chain/chain_3d.h"
 #include "vms_chain/chain_dynamics.h"
 #include "vms_chain/hertz.h"
@@ -258,16 +259,7 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   const Chain3dMarchResult fe = m.march(ms);
   ASSERT_FALSE(fe.linear_solver_failed);
 
-  ChainDynamicsSettings d;
-  d.n_beads = 5;
-  d.supports = EndSupport::fixed_beads;
-  d.diameter = 2 * s.radius;
-  d.overlap = s.overlap;
-  d.pressure_difference = s.air_pressure;
-  d.end_time = 1e-3;
-  d.modulus_scale =
-      f_fe /
-      HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio).force(s.overlap);
+  const ChainDynamicsSettings d = rigid_beads_of(s, f_fe, 1e-3);
   struct Rigid {
     double t_chain, growth;
   };

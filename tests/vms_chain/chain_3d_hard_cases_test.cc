@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/measured.h"
+#include "tests/vms_chain/rigid_beads.h"
 #include "vms_chain/chain_3d.h"
 #include "vms_chain/chain_dynamics.h"
 #include "vms_chain/hertz.h"
@@ -43,20 +44,10 @@ Chain3dMarchSettings finite_rotations(double dt) {
   return ms;
 }
 
-// t_chain of the same chain of rigid beads with free rotation (granular/ DEM; the inner beads
-// between two fixed ones), the contact modulus scaled to the FE chain's prestress force f_fe
+// t_chain of the same chain of rigid beads with free rotation (granular/ DEM), the contact
+// modulus scaled to the FE chain's prestress force f_fe
 double rigid_bead_lifetime(const Chain3dSettings& s, double f_fe) {
-  ChainDynamicsSettings d;
-  d.n_beads = int(s.n_beads) - 2;
-  d.supports = EndSupport::fixed_beads;
-  d.diameter = 2 * s.radius;
-  d.overlap = s.overlap;
-  d.pressure_difference = s.air_pressure;
-  d.end_time = 2e-3;
-  d.modulus_scale =
-      f_fe /
-      HertzContactPair::equal_spheres(s.radius, s.youngs_modulus, s.poisson_ratio).force(s.overlap);
-  const ChainDynamicsResult r = run_chain_dynamics(d);
+  const ChainDynamicsResult r = run_chain_dynamics(rigid_beads_of(s, f_fe, 2e-3));
   EXPECT_TRUE(r.breached);
   return r.chain_lifetime;
 }
