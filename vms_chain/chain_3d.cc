@@ -1610,8 +1610,7 @@ struct Chain3dModel::Impl {
       v.add(h * (1 - nm.gamma), acc, h * nm.gamma, z);
       acc = z;
       w = w_new;
-      out.smallest_time_step =
-          out.smallest_time_step > 0 ? std::min(out.smallest_time_step, h) : h;
+      out.smallest_time_step = out.smallest_time_step > 0 ? std::min(out.smallest_time_step, h) : h;
     };
     // one step of size dt / 2^depth by the active set; with the cutback, a step that does not
     // settle or runs away is done again from its start as two steps of half its size
@@ -1621,11 +1620,19 @@ struct Chain3dModel::Impl {
       const bool can_cut = depth < ms.max_step_cuts;
       std::vector<PairState> state_0;
       std::vector<double> slip_0, rel_y_0, rel_z_0;
-      if (can_cut) state_0 = state, slip_0 = slip_force, rel_y_0 = rel_y, rel_z_0 = rel_z;
+      if (can_cut) {
+        state_0 = state;
+        slip_0 = slip_force;
+        rel_y_0 = rel_y;
+        rel_z_0 = rel_z;
+      }
       const StepOutcome o = contact_step(z, sc, depth == 0);
       if (o == StepOutcome::solver_failed || (o == StepOutcome::runaway && !can_cut)) return o;
       if (o != StepOutcome::settled && can_cut) {
-        state = state_0, slip_force = slip_0, rel_y = rel_y_0, rel_z = rel_z_0;
+        state.swap(state_0);
+        slip_force.swap(slip_0);
+        rel_y.swap(rel_y_0);
+        rel_z.swap(rel_z_0);
         if (depth == 0) ++out.cut_steps;
         for (int half = 0; half < 2; ++half) {
           const StepOutcome oh = self(self, depth + 1);

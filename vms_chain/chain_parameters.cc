@@ -319,8 +319,9 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "every pair opens, takes up to about 65 with finite rotations)");
   prm.declare_entry("step cuts", "3", Patterns::Integer(0, 10),
                     "contacts = active set: a step whose contacts do not settle in the contact "
-                    "iterations, or run away (a rotation of about 0.3 rad in one step, a force "
-                    "that is not finite), is done again as two steps of half the size, down to "
+                    "iterations, or run away (a gap's rigid-motion part beyond R/20, about 0.3 "
+                    "rad of rotation, or a force that is not finite), is done again as two steps "
+                    "of half the size, down to "
                     "time step / 2^(step cuts); 0: never. Outputs, checkpoints and the breach stay "
                     "on the multiples of the time step. A runaway at the smallest step ends the "
                     "run with exit code 3 and no t_chain");
