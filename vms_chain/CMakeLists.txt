@@ -10,6 +10,7 @@ add_library(airgrain_chain STATIC
   chain_run.cc
   cross_flow.cc
   march_checkpoint.cc
+  replicated_operator.cc
   sphere_traction.cc)
 # The CGAL Mesh_3 mesher of the cross-flow air in a library of its own, so that CGAL's compile
 # options (-frounding-math) stay on that one file.

@@ -33,10 +33,12 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "vms_chain/hertz.h"
+#include "vms_chain/replicated_operator.h"
 #include "vms_chain/sphere_traction.h"
 #include "vms_chain/tied_operator.h"
 
@@ -139,7 +141,8 @@ struct Chain3dModel::Impl {
   MPI_Comm comm;
   unsigned n_ranks = 1, rank = 0;
   IndexSet owned;
-  std::vector<IndexSet> owned_per_rank; // n_ranks > 1: the dofs of every rank
+  std::vector<IndexSet> owned_per_rank;    // n_ranks > 1: the dofs of every rank
+  std::unique_ptr<ReplicatedVectors> rows; // the replicated vectors' copies to and from `owned`
   double lambda_lame = 0, mu_lame = 0, a_hertz = 0, h_target = 0, spacing = 0;
   Triangulation<3> tria;
   FESystem<3> fe;
@@ -296,6 +299,7 @@ struct Chain3dModel::Impl {
       owned = owned_per_rank.at(rank);
     } else
       owned = complete_index_set(dof.n_dofs());
+    rows = std::make_unique<ReplicatedVectors>(owned, comm);
     make_hanging_vertices_consistent();
     res.n_dofs = dof.n_dofs();
     res.n_cells = tria.n_active_cells();
@@ -696,16 +700,24 @@ struct Chain3dModel::Impl {
     if (air_force) *air_force = 2 * (n_ranks > 1 ? Utilities::MPI::sum(air_y, comm) : air_y);
   }
 
-  // The matrices of the march (chain_3d_dynamics.h), condensed with c (serial): stiffness
+  // The matrices of the march (chain_3d_dynamics.h), condensed with c (MPI: distributed by rows
+  // like assemble's, the load summed over the ranks): stiffness
   // K + K_G (K_G of the prestress `prestress_solution`, with geometric = true), the consistent
   // mass M (both on one sparsity pattern) and the air load f.
   void assemble_dynamics(const AffineConstraints<double>& c, bool geometric,
                          TrilinosWrappers::SparseMatrix& k, TrilinosWrappers::SparseMatrix& m,
                          Vector<double>& rhs) const {
     DynamicSparsityPattern dsp(dof.n_dofs());
-    DoFTools::make_sparsity_pattern(dof, dsp, c, false);
-    k.reinit(dsp);
-    m.reinit(dsp);
+    if (n_ranks == 1) {
+      DoFTools::make_sparsity_pattern(dof, dsp, c, false);
+      k.reinit(dsp);
+      m.reinit(dsp);
+    } else {
+      // as in assemble: this rank's cells, their rows outside its dofs sent to the owners
+      DoFTools::make_sparsity_pattern(dof, dsp, c, false, types::subdomain_id(rank));
+      k.reinit(owned, owned, dsp, comm, true);
+      m.reinit(owned, owned, dsp, comm, true);
+    }
     rhs.reinit(dof.n_dofs());
     const QGauss<3> quad(s.degree + 1);
     FEValues<3> fv(mapping, fe, quad, update_values | update_gradients | update_JxW_values);
@@ -723,6 +735,7 @@ struct Chain3dModel::Impl {
     std::vector<Tensor<2, 3>> grad_u0(quad.size());
     double air_y = 0;
     for (const auto& cell : dof.active_cell_iterators()) {
+      if (n_ranks > 1 && cell->subdomain_id() != rank) continue;
       fv.reinit(cell);
       ke = 0;
       me = 0;
@@ -749,42 +762,32 @@ struct Chain3dModel::Impl {
     }
     k.compress(VectorOperation::add);
     m.compress(VectorOperation::add);
+    rows->sum(rhs);
   }
 
-  // MPI: this rank's entries of the replicated v, and the replicated vector of the owned parts
-  TrilinosWrappers::MPI::Vector distribute(const Vector<double>& v) const {
-    TrilinosWrappers::MPI::Vector d(owned, comm);
-    for (const auto i : owned) d[i] = v[i];
-    d.compress(VectorOperation::insert);
-    return d;
-  }
-  void gather(const TrilinosWrappers::MPI::Vector& d, Vector<double>& v) const {
-    v.reinit(dof.n_dofs());
-    for (const auto i : owned) v[i] = d[i];
-    sum_over_ranks(v);
-  }
-  void sum_over_ranks(Vector<double>& v) const {
-    const int ierr =
-        MPI_Allreduce(MPI_IN_PLACE, v.begin(), int(v.size()), MPI_DOUBLE, MPI_SUM, comm);
-    AssertThrowMPI(ierr);
-  }
+  // MPI: the replicated v summed over the ranks (replicated_operator.h)
+  void sum_over_ranks(Vector<double>& v) const { rows->sum(v); }
 
   unsigned solve_linear(const TrilinosWrappers::SparseMatrix& k, Vector<double>& x,
                         const Vector<double>& b) const {
     if (n_ranks == 1) return solve_elastic_cg_amg(k, x, b, dof, s.degree > 1, s.solver_tolerance);
-    TrilinosWrappers::MPI::Vector xd(owned, comm);
-    const unsigned its = solve_elastic_cg_amg_distributed(k, xd, distribute(b), dof, owned,
-                                                          s.degree > 1, s.solver_tolerance);
-    gather(xd, x);
+    TrilinosWrappers::MPI::Vector xd(owned, comm), bd;
+    rows->distribute(b, bd);
+    const unsigned its =
+        solve_elastic_cg_amg_distributed(k, xd, bd, dof, owned, s.degree > 1, s.solver_tolerance);
+    rows->gather(xd, x);
     return its;
   }
   // y = K x for the replicated x, y (K distributed over the ranks)
   void multiply(const TrilinosWrappers::SparseMatrix& k, Vector<double>& y,
                 const Vector<double>& x) const {
-    if (n_ranks == 1) return k.vmult(y, x);
-    TrilinosWrappers::MPI::Vector yd(owned, comm);
-    k.vmult(yd, distribute(x));
-    gather(yd, y);
+    ReplicatedMatrix(k, *rows).vmult(y, x);
+  }
+  // the AMG's constant modes (the rigid translations), restricted to this rank's rows
+  std::vector<std::vector<bool>> amg_constant_modes() const {
+    std::vector<std::vector<bool>> all;
+    DoFTools::extract_constant_modes(dof, ComponentMask(), all);
+    return restrict_constant_modes(all, owned);
   }
 
   // The body load of a unit acceleration along y, int rho phi_i . e_y dV, condensed with c (the
@@ -1110,8 +1113,8 @@ struct Chain3dModel::Impl {
   double rotation_stiffness(unsigned k, bool geometric) const {
     if (!prestressed)
       throw std::logic_error("Chain3dModel: rotation stiffness before solve_normal");
-    if (k >= s.n_beads || n_ranks > 1)
-      throw std::invalid_argument("Chain3dModel: rotation stiffness needs a bead index, one rank");
+    if (k >= s.n_beads)
+      throw std::invalid_argument("Chain3dModel: rotation stiffness needs a bead index");
     AffineConstraints<double> none;
     none.close();
     TrilinosWrappers::SparseMatrix kk, mm;
@@ -1129,7 +1132,7 @@ struct Chain3dModel::Impl {
     base_constraints(base, 0.0);
     base.close();
     base.distribute(w);
-    kk.vmult(kw, w);
+    multiply(kk, kw, w);
     return 2 * (w * kw);
   }
 
@@ -1141,7 +1144,6 @@ struct Chain3dModel::Impl {
     if (ms.kinematics == ContactKinematics::finite_rotations &&
         ms.contacts != MarchContacts::active_set)
       throw std::invalid_argument("Chain3dModel::march: finite rotations need the active set");
-    if (n_ranks > 1) throw std::invalid_argument("Chain3dModel::march runs on one MPI rank");
     if (!(ms.time_step > 0) || !(ms.end_time > 0) || !(ms.output_interval > 0) ||
         !(ms.after_breach >= 0))
       throw std::invalid_argument("Chain3dModel::march: time step, end time, output interval > 0");
@@ -1169,9 +1171,14 @@ struct Chain3dModel::Impl {
     a_eff.copy_from(kc);
     a_eff.add(c0, mc);
     TrilinosWrappers::PreconditionAMG amg;
-    std::vector<std::vector<bool>> modes;
-    DoFTools::extract_constant_modes(dof, ComponentMask(), modes);
+    const auto modes = amg_constant_modes();
     amg.initialize(a_eff, elastic_amg_data(s.degree > 1, modes));
+    // MPI (replicated_operator.h): the march's vectors are whole on every rank, its matrices and
+    // AMG distributed by rows; every rank runs the same steps on the same vectors
+    using ReplicatedAmg = ReplicatedPreconditioner<TrilinosWrappers::PreconditionAMG>;
+    const ReplicatedMatrix kc_op(kc, *rows), mc_op(mc, *rows), kb_op(kb, *rows), mb_op(mb, *rows),
+        a_eff_op(a_eff, *rows);
+    const ReplicatedAmg amg_op(amg, *rows);
 
     // the static response to the air load with the march's stiffness (K + K_G or K). Where
     // K + K_G is not positive definite (the prestress beyond a buckling load) CG may fail or
@@ -1183,7 +1190,7 @@ struct Chain3dModel::Impl {
       SolverControl sc(20000, std::max(1e-300, s.solver_tolerance * fc.l2_norm()));
       SolverCG<Vector<double>> cg_static(sc);
       try {
-        cg_static.solve(kc, w_static, fc, amg_static);
+        cg_static.solve(kc_op, w_static, fc, ReplicatedAmg(amg_static, *rows));
         c.distribute(w_static);
         out.static_solved = true;
         out.static_load_work = 2 * (fc * w_static);
@@ -1325,8 +1332,8 @@ struct Chain3dModel::Impl {
     // residual with a(0) = 0 would count the load's share on the contact nodes as contact force)
     const auto contact_forces = [&](double t) {
       if (t > 0) {
-        kb.vmult(reaction, w);
-        mb.vmult_add(reaction, acc);
+        kb_op.vmult(reaction, w);
+        mb_op.vmult_add(reaction, acc);
         reaction -= fb;
       } else
         reaction = 0;
@@ -1398,7 +1405,7 @@ struct Chain3dModel::Impl {
     const auto solve = [&](const auto& op) {
       control.set_tolerance(std::max(1e-300, s.solver_tolerance * rhs.l2_norm()));
       try {
-        cg.solve(op, w_new, rhs, amg);
+        cg.solve(op, w_new, rhs, amg_op);
       } catch (const SolverControl::NoConvergence&) {
         out.linear_solver_failed = true;
         return false;
@@ -1417,6 +1424,7 @@ struct Chain3dModel::Impl {
     struct StepScheme {
       double h = 0, c0 = 0, c1 = 0, c2 = 0;
       TrilinosWrappers::SparseMatrix a_base;
+      std::optional<ReplicatedMatrix> a_op; // a_base on the replicated vectors
     };
     std::vector<std::unique_ptr<StepScheme>> schemes(ms.max_step_cuts + 1);
     const auto scheme = [&](unsigned depth) -> const StepScheme& {
@@ -1429,6 +1437,7 @@ struct Chain3dModel::Impl {
         sc->c2 = c2;
         sc->a_base.copy_from(kb);
         sc->a_base.add(sc->c0, mb);
+        sc->a_op.emplace(sc->a_base, *rows, true);
       }
       return *sc;
     };
@@ -1482,7 +1491,7 @@ struct Chain3dModel::Impl {
     const double runaway_gap = 0.05 * s.radius;
     const auto contact_step = [&](const Vector<double>& zn, const StepScheme& sc,
                                   bool first_level) {
-      mb.vmult(f_step, zn);
+      mb_op.vmult(f_step, zn);
       f_step += fb;
       bool settled = false;
       bool next_ready = false; // dg_next holds the corrections of the current w_new
@@ -1517,7 +1526,7 @@ struct Chain3dModel::Impl {
           } else if (state[i] == PairState::slip)
             load(1, slip_force[i] - prestress_tau[i]);
         }
-        const TiedOperator<TrilinosWrappers::SparseMatrix> op(sc.a_base, ties);
+        const TiedOperator<ReplicatedMatrix> op(*sc.a_op, ties);
         op.condense_rhs(f_pairs, rhs);
         base.set_zero(rhs);
         base.set_zero(w_new);
@@ -1534,8 +1543,8 @@ struct Chain3dModel::Impl {
         // the total contact forces on b: the prestress's and the step's reaction
         a_new.equ(sc.c0, w_new);
         a_new.add(-1.0, zn);
-        kb.vmult(reaction, w_new);
-        mb.vmult_add(reaction, a_new);
+        kb_op.vmult(reaction, w_new);
+        mb_op.vmult_add(reaction, a_new);
         reaction -= fb;
         // settled when no pair changes state and no slip force (the bound mu lambda of the last
         // iterate: a fixed point) moves by more than 1e-7 mu max |lambda|
@@ -1682,10 +1691,10 @@ struct Chain3dModel::Impl {
         }
       } else {
         newmark_predict(dt, c0, c1, c2);
-        mc.vmult(rhs, z);
+        mc_op.vmult(rhs, z);
         rhs += fc;
         c.set_zero(rhs);
-        if (!solve(a_eff)) break;
+        if (!solve(a_eff_op)) break;
         c.distribute(w_new);
         newmark_update(dt, c0, c1, c2);
       }
@@ -1716,7 +1725,9 @@ struct Chain3dModel::Impl {
       const bool last =
           (out.breached && ms.stop_at_breach && t >= t_stop - 1e-12 * dt) || step == n_steps;
       if (step % every == 0 || last) record(t);
-      const bool stop = ms.stop_requested && ms.stop_requested();
+      bool stop = ms.stop_requested && ms.stop_requested();
+      // MPI: a signal may reach the ranks in different steps; all stop where the first saw it
+      if (n_ranks > 1) stop = Utilities::MPI::max(int(stop), comm) == 1;
       if (ms.checkpoint &&
           (last || stop || (ms.checkpoint_every > 0 && step % ms.checkpoint_every == 0)))
         checkpoint(step);

@@ -205,15 +205,16 @@ public:
   const Chain3dResult& solve_rotation(double theta_rel);
   // The lifetime of the prestressed chain: the linearized elastodynamics of chain_3d_dynamics.h
   // from the state of solve_normal() under the air load of the settings (switched on at t = 0).
-  // Needs clamped ends, one MPI rank and a converged solve_normal() first (solve_shift() may come
-  // between: the march starts from the prestress all the same).
+  // Needs clamped ends and a converged solve_normal() first (solve_shift() may come between: the
+  // march starts from the prestress all the same). MPI: the matrices and the AMG are distributed
+  // like the prestress's, the march's vectors replicated (replicated_operator.h); every rank runs
+  // the same steps, and a stop request stops all ranks at the same step.
   Chain3dMarchResult march(const Chain3dMarchSettings& settings);
   // The march's stiffness for a unit rigid rotation w of bead k about the z axis through its
   // centre, w^T (K + K_G) w (geometric = true) or w^T K w, both halves [N m / rad], the bead
   // alone (no contact ties). K w = 0 for a rigid motion, so this is the prestress's geometric
   // stiffness: by the virial theorem int (sigma0_xx + sigma0_yy) dV = sum x . f, i.e. -F_n d for
-  // an inner bead between two contacts d apart (docs/chain.md Sec. 8b). After solve_normal(), one
-  // MPI rank.
+  // an inner bead between two contacts d apart (docs/chain.md Sec. 8b). After solve_normal().
   double rotation_stiffness(unsigned bead, bool geometric = true) const;
   const Chain3dResult& result() const;
   double bead_centre(unsigned k) const;

@@ -291,12 +291,14 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     Patterns::List(Patterns::Anything()),
                     "Accuracy study with model = 3d: degree:cells per contact radius, two beads");
   prm.enter_subsection("Lifetime");
-  prm.declare_entry("march", "false", Patterns::Bool(),
-                    "The 3D chain's own lifetime: the linearized elastodynamics of the "
-                    "prestressed chain, M w'' + (K + K_G) w = f_air, with the prestress's "
-                    "initial-stress matrix K_G, the contacts as `contacts` says, Newmark in time "
-                    "from rest; the breach from the exact distance of the displaced bead centres "
-                    "(docs/chain.md Sec. 8b, 8c). Clamped ends, one MPI rank");
+  prm.declare_entry(
+      "march", "false", Patterns::Bool(),
+      "The 3D chain's own lifetime: the linearized elastodynamics of the "
+      "prestressed chain, M w'' + (K + K_G) w = f_air, with the prestress's "
+      "initial-stress matrix K_G, the contacts as `contacts` says, Newmark in time "
+      "from rest; the breach from the exact distance of the displaced bead centres "
+      "(docs/chain.md Sec. 8b, 8c). Clamped ends; with MPI the solves are shared by the "
+      "ranks");
   prm.declare_entry("contacts", "active set", Patterns::Selection("active set|frozen"),
                     "active set: every contact node pair opens, closes, sticks and slips at every "
                     "time step (the prestress's primal-dual active set on the step's effective "

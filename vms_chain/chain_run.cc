@@ -782,8 +782,8 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   if (!cl_.quiet && p_.march_3d.contacts == MarchContacts::active_set)
     std::cerr << "3d lifetime: active set " << num(contact_iterations_per_step)
               << " iterations per step, " << r.unconverged_steps << " steps unsettled, "
-              << r.amg_rebuilds << " AMG rebuilds, " << r.cut_steps
-              << " steps cut (smallest " << num(r.smallest_time_step) << " s); "
+              << r.amg_rebuilds << " AMG rebuilds, " << r.cut_steps << " steps cut (smallest "
+              << num(r.smallest_time_step) << " s); "
               << (r.separation_time >= 0
                       ? "contact " + std::to_string(r.separation_contact + 1) +
                             " without a pair in contact at " + num(r.separation_time) + " s"
@@ -1350,10 +1350,6 @@ int ChainRun::execute() {
   try {
     RunDirectory::check_usable(out, policy);
     if (p_.mode != ChainMode::accuracy_study) check_time_step(p_, p_.dynamics);
-    if (p_.lifetime_3d && p_.mode == ChainMode::chain &&
-        dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
-      throw InputError(file, "Prestress/3D/Lifetime/march", "true",
-                       "false with more than one MPI rank (the march runs on one rank)");
     if (restart) read_restart(out);
   } catch (const InputError&) {
     failed = 1;

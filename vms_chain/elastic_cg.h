@@ -50,6 +50,17 @@ unsigned solve_elastic_cg_amg(const dealii::TrilinosWrappers::SparseMatrix& k,
   return control.last_step();
 }
 
+// The constant modes of the whole DoFHandler (DoFTools::extract_constant_modes) restricted to the
+// rows in `owned`, as the AMG of a row-distributed matrix takes them.
+inline std::vector<std::vector<bool>>
+restrict_constant_modes(const std::vector<std::vector<bool>>& all, const dealii::IndexSet& owned) {
+  std::vector<std::vector<bool>> modes(all.size(), std::vector<bool>(owned.n_elements()));
+  for (std::size_t c = 0; c < all.size(); ++c)
+    for (std::size_t j = 0; j < owned.n_elements(); ++j)
+      modes[c][j] = all[c][owned.nth_index_in_set(j)];
+  return modes;
+}
+
 // The same for a row-distributed k (MPI, chain_3d.cc): x and b hold the rows in `owned`; the
 // constant modes of the whole DoFHandler, restricted to them.
 template <int dim>
@@ -63,12 +74,9 @@ unsigned solve_elastic_cg_amg_distributed(const dealii::TrilinosWrappers::Sparse
   const double bn = b.l2_norm();
   x = 0;
   if (!(bn > 0)) return 0;
-  std::vector<std::vector<bool>> all, modes;
+  std::vector<std::vector<bool>> all;
   DoFTools::extract_constant_modes(dof, ComponentMask(), all);
-  modes.assign(all.size(), std::vector<bool>(owned.n_elements()));
-  for (std::size_t c = 0; c < all.size(); ++c)
-    for (std::size_t j = 0; j < owned.n_elements(); ++j)
-      modes[c][j] = all[c][owned.nth_index_in_set(j)];
+  const auto modes = restrict_constant_modes(all, owned);
   TrilinosWrappers::PreconditionAMG amg;
   amg.initialize(k, elastic_amg_data(higher_order_elements, modes));
   SolverControl control(20000, std::max(1e-300, tolerance * bn));

@@ -351,20 +351,23 @@ TEST(ChainRun, ThreeDimensionalSceneUnderTheCrossFlowForces) {
 }
 
 #ifdef AIRGRAIN_MPIEXEC
+namespace {
+// airgrain-chain on two MPI ranks (as root, OpenMPI needs its run-as-root switches)
+int mpi_run(const std::string& args) {
+  const std::string cmd =
+      std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + AIRGRAIN_MPIEXEC +
+      " --oversubscribe -np 2 " + AIRGRAIN_CHAIN_EXE + " " + args + " --quiet > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+} // namespace
+
 // The 3D scene on two MPI ranks (docs/chain.md §8): rank 0 writes the results, run.json records
 // the ranks, the other rank's scratch directory is gone afterwards, and bad input still exits 2.
 TEST(ChainRun, ThreeDimensionalSceneOnTwoMpiRanks) {
   const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_mpi_test";
   fs::remove_all(out);
   const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_paper_11_beads.prm";
-  const auto mpi_run = [](const std::string& args) {
-    const std::string cmd =
-        std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
-        AIRGRAIN_MPIEXEC + " --oversubscribe -np 2 " + AIRGRAIN_CHAIN_EXE + " " + args +
-        " --quiet > /dev/null 2>&1";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  };
   const auto scratch_dirs = [] {
     int n = 0;
     for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
@@ -384,6 +387,55 @@ TEST(ChainRun, ThreeDimensionalSceneOnTwoMpiRanks) {
   EXPECT_EQ(mpi_run(scene + " --output " + out.string()), 2);
   EXPECT_TRUE(fs::exists(out / "run.json"));
   fs::remove_all(out);
+}
+
+// The lifetime march on two MPI ranks (docs/chain.md §8h), to 10 us and then --restart on two
+// ranks to 20 us, writes the lifetime_3d.csv of the serial march in one piece (the march test
+// above), and rank 0 keeps the checkpoints.
+TEST(ChainRun, ThreeDimensionalLifetimeMarchOnTwoMpiRanksResumes) {
+  const fs::path serial = fs::temp_directory_path() / "airgrain_chain_run_3d_mpi_serial_test";
+  const fs::path piece = fs::temp_directory_path() / "airgrain_chain_run_3d_mpi_piece_test";
+  fs::remove_all(serial);
+  fs::remove_all(piece);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
+  const std::string small = " --set \"Chain/number of beads=4\"" +
+                            std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
+                            " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
+                            " --set \"Prestress/3D/Lifetime/checkpoint interval=4\"" +
+                            " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"";
+  ASSERT_EQ(run(scene + " --output " + serial.string() + small +
+                " --set \"Prestress/3D/Lifetime/end time=2e-5\""),
+            0);
+  ASSERT_EQ(mpi_run(scene + " --output " + piece.string() + small +
+                    " --set \"Prestress/3D/Lifetime/end time=1e-5\""),
+            0);
+  ASSERT_EQ(
+      mpi_run("--restart " + piece.string() + " --set \"Prestress/3D/Lifetime/end time=2e-5\""), 0);
+  EXPECT_EQ(json_figure(piece / "run.json", "3d_mpi_ranks"), 2);
+  EXPECT_EQ(json_figure(piece / "run.json", "3d_lifetime_resumed_from_step"), 10);
+  EXPECT_EQ(json_figure(piece / "run.json", "3d_lifetime_steps"), 20);
+  EXPECT_TRUE(fs::exists(piece / "checkpoints" / "checkpoint_000000020.h5"));
+  const auto a = csv_rows(serial / "lifetime_3d.csv"), b = csv_rows(piece / "lifetime_3d.csv");
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), a.size());
+  // column by column against the column's largest value: the CSV's 10 digits and the CG
+  // tolerance 1e-10 (the partitioned AMG, rebuilt on restart, is not the serial one). The
+  // tangential force of the middle contact is 0 by symmetry: its 1e-14 N are CG noise, judged
+  // against the normal forces (columns 1 + 3 * 4 + 3 ...)
+  double normal_force = 0;
+  for (const auto& row : a)
+    for (std::size_t c = 1 + 3 * 4 + 3; c < 1 + 3 * 4 + 6; ++c)
+      normal_force = std::max(normal_force, std::abs(row[c]));
+  for (std::size_t c = 0; c < a[0].size(); ++c) {
+    double scale = 0;
+    for (const auto& row : a) scale = std::max(scale, std::abs(row[c]));
+    const bool tangential = c >= 1 + 3 * 4 + 6 && c < 1 + 3 * 4 + 9;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_NEAR(b[i][c], a[i][c], 1e-8 * scale + (tangential ? 1e-10 * normal_force : 1e-300))
+          << "row " << i << ", column " << c;
+  }
+  fs::remove_all(serial);
+  fs::remove_all(piece);
 }
 #endif
 
