@@ -130,6 +130,36 @@ double json_figure(const fs::path& file, const std::string& key) {
   if (at == std::string::npos) throw std::runtime_error("no " + key + " in " + file.string());
   return std::stod(s.substr(at + quoted.size()));
 }
+// The 4-bead march at h = a/1.5, dt 1 us, checkpoints every 4 steps, of the checkpoint tests
+std::string checkpointed_march() {
+  return " --set \"Chain/number of beads=4\"" +
+         std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
+         " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
+         " --set \"Prestress/3D/Lifetime/checkpoint interval=4\"" +
+         " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"";
+}
+// Two lifetime_3d.csv of that march (a resumed or a 2-rank one against the serial one-piece
+// march), column by column against the column's largest value: the CSV's 10 significant digits
+// and the active set's CG tolerance 1e-10 with the AMG rebuilt on restart or partitioned
+// (march_checkpoint_test, chain_3d_mpi_test). The middle contact's tangential force is 0 by
+// symmetry: its 1e-14 N are CG noise, judged against the normal forces.
+void expect_same_march(const std::vector<std::vector<double>>& a,
+                       const std::vector<std::vector<double>>& b) {
+  ASSERT_EQ(b.size(), a.size());
+  // time; u_x, u_y, rotation of 4 beads; overlap, normal, tangential force ... of 3 contacts
+  const std::size_t normal = 1 + 3 * 4 + 3, tangential = normal + 3;
+  double normal_force = 0;
+  for (const auto& row : a)
+    for (std::size_t c = normal; c < tangential; ++c)
+      normal_force = std::max(normal_force, std::abs(row[c]));
+  for (std::size_t c = 0; c < a[0].size(); ++c) {
+    double scale = 0;
+    for (const auto& row : a) scale = std::max(scale, std::abs(row[c]));
+    const double floor = c >= tangential && c < tangential + 3 ? 1e-10 * normal_force : 1e-300;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_NEAR(b[i][c], a[i][c], 1e-8 * scale + floor) << "row " << i << ", column " << c;
+  }
+}
 } // namespace
 
 // The 3D chain's own lifetime (Prestress/3D/Lifetime, docs/chain.md §8b): four beads at h = a/1.5
@@ -194,11 +224,7 @@ TEST(ChainRun, ThreeDimensionalLifetimeMarchResumesFromItsCheckpoint) {
   fs::remove_all(whole);
   fs::remove_all(piece);
   const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
-  const std::string small = " --set \"Chain/number of beads=4\"" +
-                            std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
-                            " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
-                            " --set \"Prestress/3D/Lifetime/checkpoint interval=4\"" +
-                            " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"";
+  const std::string small = checkpointed_march();
   ASSERT_EQ(run(scene + " --output " + whole.string() + small +
                 " --set \"Prestress/3D/Lifetime/end time=2e-5\""),
             0);
@@ -231,14 +257,7 @@ TEST(ChainRun, ThreeDimensionalLifetimeMarchResumesFromItsCheckpoint) {
   const auto a = csv_rows(whole / "lifetime_3d.csv"), b = csv_rows(piece / "lifetime_3d.csv");
   ASSERT_EQ(a.size(), 5u);
   ASSERT_EQ(b.size(), a.size());
-  // column by column, against the column's largest value: the CSV's 10 significant digits and
-  // the active set's CG tolerance 1e-10 with the AMG rebuilt on restart (march_checkpoint_test)
-  for (std::size_t c = 0; c < a[0].size(); ++c) {
-    double scale = 0;
-    for (const auto& row : a) scale = std::max(scale, std::abs(row[c]));
-    for (std::size_t i = 0; i < a.size(); ++i)
-      EXPECT_NEAR(b[i][c], a[i][c], 1e-8 * scale + 1e-300) << "row " << i << ", column " << c;
-  }
+  expect_same_march(a, b);
   // checkpoints at steps 4, 8, 10 (the end) and, resumed, 12 ... 20: the newest two kept
   std::vector<std::string> kept;
   for (const auto& e : fs::directory_iterator(piece / "checkpoints"))
@@ -398,11 +417,7 @@ TEST(ChainRun, ThreeDimensionalLifetimeMarchOnTwoMpiRanksResumes) {
   fs::remove_all(serial);
   fs::remove_all(piece);
   const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
-  const std::string small = " --set \"Chain/number of beads=4\"" +
-                            std::string(" --set \"Prestress/3D/cells per contact radius=1\"") +
-                            " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
-                            " --set \"Prestress/3D/Lifetime/checkpoint interval=4\"" +
-                            " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"";
+  const std::string small = checkpointed_march();
   ASSERT_EQ(run(scene + " --output " + serial.string() + small +
                 " --set \"Prestress/3D/Lifetime/end time=2e-5\""),
             0);
@@ -418,22 +433,7 @@ TEST(ChainRun, ThreeDimensionalLifetimeMarchOnTwoMpiRanksResumes) {
   const auto a = csv_rows(serial / "lifetime_3d.csv"), b = csv_rows(piece / "lifetime_3d.csv");
   ASSERT_EQ(a.size(), 5u);
   ASSERT_EQ(b.size(), a.size());
-  // column by column against the column's largest value: the CSV's 10 digits and the CG
-  // tolerance 1e-10 (the partitioned AMG, rebuilt on restart, is not the serial one). The
-  // tangential force of the middle contact is 0 by symmetry: its 1e-14 N are CG noise, judged
-  // against the normal forces (columns 1 + 3 * 4 + 3 ...)
-  double normal_force = 0;
-  for (const auto& row : a)
-    for (std::size_t c = 1 + 3 * 4 + 3; c < 1 + 3 * 4 + 6; ++c)
-      normal_force = std::max(normal_force, std::abs(row[c]));
-  for (std::size_t c = 0; c < a[0].size(); ++c) {
-    double scale = 0;
-    for (const auto& row : a) scale = std::max(scale, std::abs(row[c]));
-    const bool tangential = c >= 1 + 3 * 4 + 6 && c < 1 + 3 * 4 + 9;
-    for (std::size_t i = 0; i < a.size(); ++i)
-      EXPECT_NEAR(b[i][c], a[i][c], 1e-8 * scale + (tangential ? 1e-10 * normal_force : 1e-300))
-          << "row " << i << ", column " << c;
-  }
+  expect_same_march(a, b);
   fs::remove_all(serial);
   fs::remove_all(piece);
 }
