@@ -1,4 +1,5 @@
 #include "vms_chain/chain_3d.h"
+#include "vms_chain/curvature_cg.h"
 #include "vms_chain/elastic_cg.h"
 
 #include <deal.II/base/mpi.h>
@@ -1180,23 +1181,35 @@ struct Chain3dModel::Impl {
         a_eff_op(a_eff, *rows);
     const ReplicatedAmg amg_op(amg, *rows);
 
-    // the static response to the air load with the march's stiffness (K + K_G or K). Where
-    // K + K_G is not positive definite (the prestress beyond a buckling load) CG may fail or
-    // converge; the load's work f . w_s <= 0 tells the latter (chain_3d_dynamics.h)
+    // the static response to the air load with the march's stiffness (K + K_G or K), by CG that
+    // stops at the first direction of negative curvature (curvature_cg.h): past a buckling load
+    // K + K_G is not positive definite and the static response no stable equilibrium. Such a
+    // direction d (its constrained entries zeroed: d is then a displacement of the tied chain)
+    // bounds the fastest exponential growth of the frozen-contact march from below, by the
+    // Rayleigh quotient of the pencil (K + K_G, M): lambda_min <= d.(K + K_G)d / d.Md < 0, so
+    // sigma_max = sqrt(-lambda_min) >= sqrt(-d.(K + K_G)d / d.Md)
     Vector<double> w_static(dof.n_dofs());
     {
       TrilinosWrappers::PreconditionAMG amg_static;
       amg_static.initialize(kc, elastic_amg_data(s.degree > 1, modes));
-      SolverControl sc(20000, std::max(1e-300, s.solver_tolerance * fc.l2_norm()));
-      SolverCG<Vector<double>> cg_static(sc);
-      try {
-        cg_static.solve(kc_op, w_static, fc, ReplicatedAmg(amg_static, *rows));
+      const CurvatureCgResult cg = solve_cg_or_find_negative_curvature(
+          kc_op, w_static, fc, ReplicatedAmg(amg_static, *rows), 20000,
+          std::max(1e-300, s.solver_tolerance * fc.l2_norm()));
+      out.static_iterations = cg.iterations;
+      if (cg.outcome == CurvatureCgResult::Outcome::converged) {
         c.distribute(w_static);
         out.static_solved = true;
         out.static_load_work = 2 * (fc * w_static);
         for (const auto& ctr : centres_of(w_static)) out.static_deflection.push_back(ctr[1]);
-      } catch (const SolverControl::NoConvergence&) {
-        out.static_solved = false;
+      } else if (cg.outcome == CurvatureCgResult::Outcome::negative_curvature) {
+        Vector<double> d = cg.direction, q(d.size());
+        c.set_zero(d);
+        kc_op.vmult(q, d);
+        const double dkd = d * q;
+        mc_op.vmult(q, d);
+        const double dmd = d * q;
+        out.static_negative_curvature = true;
+        out.static_growth_rate_bound = dkd < 0 && dmd > 0 ? std::sqrt(-dkd / dmd) : 0.0;
       }
     }
     out.setup_seconds =
@@ -1210,6 +1223,9 @@ struct Chain3dModel::Impl {
       out.static_solved = piece.static_solved;
       out.static_load_work = piece.static_load_work;
       out.static_deflection = piece.static_deflection;
+      out.static_iterations = piece.static_iterations;
+      out.static_negative_curvature = piece.static_negative_curvature;
+      out.static_growth_rate_bound = piece.static_growth_rate_bound;
       out.setup_seconds = piece.setup_seconds;
       out.interrupted = false;
       out.resumed_from = from->step;

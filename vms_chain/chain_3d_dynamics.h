@@ -150,12 +150,17 @@ struct Chain3dMarchResult {
   int liftoff_contact = -1;
   // the static response w_s to the air load f with the march's stiffness: the y deflection of
   // every bead centre from the prestress [m], and the load's work f . w_s (both halves) [J].
-  // K + K_G is positive definite only if CG converged and f . w_s > 0; CG may also converge on
-  // an indefinite K + K_G (the prestress beyond the buckling load of a mode the load excites),
-  // and then f . w_s <= 0 can tell it
+  // It is solved by CG that stops at the first direction d of negative curvature
+  // (curvature_cg.h): then K + K_G is not positive definite (the prestress beyond the buckling
+  // load of a mode), there is no stable static response, and sqrt(-d.(K + K_G)d / d.Md) is a
+  // lower bound on the growth rate of the frozen-contact chain's fastest unstable mode [1/s].
+  // Positive definite: CG converged with every curvature positive and f . w_s > 0.
   bool static_solved = false;
   double static_load_work = 0;
   std::vector<double> static_deflection;
+  unsigned static_iterations = 0; // CG's, to convergence or to the negative curvature
+  bool static_negative_curvature = false;
+  double static_growth_rate_bound = 0;
   bool static_positive_definite() const { return static_solved && static_load_work > 0; }
   // the exponential growth rate of the largest bead |u_y - u_y(prestress)|: a least-squares fit
   // of the logarithm of its envelope over the second half of the march (up to the breach) [1/s];

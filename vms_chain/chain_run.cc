@@ -763,6 +763,12 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   }
   figure("3d_lifetime_static_load_work_J", r.static_load_work);
   figure("3d_lifetime_static_positive_definite", r.static_positive_definite() ? 1.0 : 0.0);
+  figure("3d_lifetime_static_cg_iterations", r.static_iterations);
+  // CG stopped at a direction of negative curvature: K + K_G not positive definite, and a lower
+  // bound on the fastest growth rate of the frozen-contact chain (chain_3d_dynamics.h)
+  figure("3d_lifetime_static_negative_curvature", r.static_negative_curvature ? 1.0 : 0.0);
+  if (r.static_negative_curvature)
+    figure("3d_lifetime_static_growth_rate_bound_per_s", r.static_growth_rate_bound);
   figure("3d_lifetime_time_step_s", p_.march_3d.time_step);
   figure("3d_lifetime_steps", r.steps);
   figure("3d_lifetime_cg_iterations_per_step", r.steps ? double(r.cg_iterations) / r.steps : 0.0);

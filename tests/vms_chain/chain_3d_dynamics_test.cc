@@ -345,7 +345,20 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
               int(linear.breached), linear.max_rolling_moment_ratio, linear.growth_rate);
   EXPECT_FALSE(linear.breached);
   EXPECT_TRUE(linear.static_positive_definite()); // K is positive definite
-  EXPECT_FALSE(fe.static_positive_definite());    // K + K_G is not: the bow is past buckling
+  EXPECT_FALSE(linear.static_negative_curvature);
+  EXPECT_FALSE(fe.static_positive_definite()); // K + K_G is not: the bow is past buckling
+  // CG of the static response stops at a direction d of negative curvature (curvature_cg.h), and
+  // sqrt(-d.(K + K_G)d / d.Md) bounds the fastest growth rate of the frozen-contact chain from
+  // below (the Rayleigh quotient is >= lambda_min). The march's fitted rate is that fastest mode's
+  // to a few per cent (a least-squares fit of the envelope's logarithm over the second half of
+  // the march; Newmark's own error at dt sigma = 0.03 is below 0.1 %): 5 % allowed above it.
+  std::printf("static response: %u CG iterations, negative curvature %d, growth-rate bound "
+              "%.1f 1/s (the march's %.1f 1/s)\n",
+              fe.static_iterations, int(fe.static_negative_curvature), fe.static_growth_rate_bound,
+              fe.growth_rate);
+  EXPECT_TRUE(fe.static_negative_curvature);
+  EXPECT_GT(fe.static_growth_rate_bound, 0.0);
+  EXPECT_LE(fe.static_growth_rate_bound, 1.05 * fe.growth_rate);
 }
 
 // The contacts by active set (chain_3d_dynamics.h) where they open and close: the middle of three
