@@ -39,6 +39,7 @@
 #include <stdexcept>
 
 #include "vms_chain/hertz.h"
+#include "vms_chain/lowest_mode.h"
 #include "vms_chain/replicated_operator.h"
 #include "vms_chain/sphere_traction.h"
 #include "vms_chain/tied_operator.h"
@@ -1183,11 +1184,12 @@ struct Chain3dModel::Impl {
 
     // the static response to the air load with the march's stiffness (K + K_G or K), by CG that
     // stops at the first direction of negative curvature (curvature_cg.h): past a buckling load
-    // K + K_G is not positive definite and the static response no stable equilibrium. Such a
-    // direction d (its constrained entries zeroed: d is then a displacement of the tied chain)
-    // bounds the fastest exponential growth of the frozen-contact march from below, by the
-    // Rayleigh quotient of the pencil (K + K_G, M): lambda_min <= d.(K + K_G)d / d.Md < 0, so
-    // sigma_max = sqrt(-lambda_min) >= sqrt(-d.(K + K_G)d / d.Md)
+    // K + K_G is not positive definite and the static response no stable equilibrium. From that
+    // direction (its constrained entries zeroed: a displacement of the tied chain), LOBPCG finds
+    // the lowest eigenpair of the pencil (K + K_G, M) (lowest_mode.h; ms.unstable_mode):
+    // lambda_min < 0, and sigma = sqrt(-lambda_min) is the growth rate of the fastest unstable
+    // mode of the frozen-contact chain, whatever its shape (the air load excites only the modes
+    // of its own symmetry)
     Vector<double> w_static(dof.n_dofs());
     {
       TrilinosWrappers::PreconditionAMG amg_static;
@@ -1202,14 +1204,26 @@ struct Chain3dModel::Impl {
         out.static_load_work = 2 * (fc * w_static);
         for (const auto& ctr : centres_of(w_static)) out.static_deflection.push_back(ctr[1]);
       } else if (cg.outcome == CurvatureCgResult::Outcome::negative_curvature) {
-        Vector<double> d = cg.direction, q(d.size());
-        c.set_zero(d);
-        kc_op.vmult(q, d);
-        const double dkd = d * q;
-        mc_op.vmult(q, d);
-        const double dmd = d * q;
         out.static_negative_curvature = true;
-        out.static_growth_rate_bound = dkd < 0 && dmd > 0 ? std::sqrt(-dkd / dmd) : 0.0;
+        if (ms.unstable_mode) {
+          Vector<double> d = cg.direction;
+          c.set_zero(d);
+          const LowestMode mode = lowest_mode(
+              kc_op, mc_op, ReplicatedAmg(amg_static, *rows),
+              [&](Vector<double>& v) { c.set_zero(v); }, std::move(d), 5000, 1e-6);
+          out.unstable_mode_converged = mode.converged;
+          out.unstable_mode_iterations = mode.iterations;
+          out.unstable_mode_growth_rate = mode.eigenvalue < 0 ? std::sqrt(-mode.eigenvalue) : 0.0;
+          Vector<double> x = mode.mode;
+          c.distribute(x);
+          double largest = 0;
+          for (const auto& ctr : centres_of(x)) {
+            out.unstable_mode_deflection.push_back(ctr[1]);
+            largest = std::max(largest, std::abs(ctr[1]));
+          }
+          if (largest > 0)
+            for (double& y : out.unstable_mode_deflection) y /= largest;
+        }
       }
     }
     out.setup_seconds =
@@ -1225,7 +1239,10 @@ struct Chain3dModel::Impl {
       out.static_deflection = piece.static_deflection;
       out.static_iterations = piece.static_iterations;
       out.static_negative_curvature = piece.static_negative_curvature;
-      out.static_growth_rate_bound = piece.static_growth_rate_bound;
+      out.unstable_mode_converged = piece.unstable_mode_converged;
+      out.unstable_mode_iterations = piece.unstable_mode_iterations;
+      out.unstable_mode_growth_rate = piece.unstable_mode_growth_rate;
+      out.unstable_mode_deflection = piece.unstable_mode_deflection;
       out.setup_seconds = piece.setup_seconds;
       out.interrupted = false;
       out.resumed_from = from->step;

@@ -83,6 +83,10 @@ struct Chain3dMarchSettings {
   double output_interval = 1e-5;                            // [s] (a multiple of dt is used)
   double newmark_gamma = 0.6;                               // >= 1/2; beta = (gamma + 1/2)^2 / 4
   bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
+  // where K + K_G is not positive definite: also find its fastest unstable mode (LOBPCG on
+  // (K + K_G, M), lowest_mode.h; costs about as many AMG-preconditioned products as a thousand CG
+  // iterations, so it is asked for)
+  bool unstable_mode = false;
   bool stop_at_breach = true;
   double after_breach = 0; // [s] marched past the breach
   // called after every step with the step number and its time (a terminal's progress display)
@@ -150,17 +154,25 @@ struct Chain3dMarchResult {
   int liftoff_contact = -1;
   // the static response w_s to the air load f with the march's stiffness: the y deflection of
   // every bead centre from the prestress [m], and the load's work f . w_s (both halves) [J].
-  // It is solved by CG that stops at the first direction d of negative curvature
+  // It is solved by CG that stops at the first direction of negative curvature
   // (curvature_cg.h): then K + K_G is not positive definite (the prestress beyond the buckling
-  // load of a mode), there is no stable static response, and sqrt(-d.(K + K_G)d / d.Md) is a
-  // lower bound on the growth rate of the frozen-contact chain's fastest unstable mode [1/s].
-  // Positive definite: CG converged with every curvature positive and f . w_s > 0.
+  // load of a mode) and there is no stable static response. Positive definite: CG converged with
+  // every curvature positive and f . w_s > 0.
   bool static_solved = false;
   double static_load_work = 0;
   std::vector<double> static_deflection;
   unsigned static_iterations = 0; // CG's, to convergence or to the negative curvature
   bool static_negative_curvature = false;
-  double static_growth_rate_bound = 0;
+  // with a negative curvature: the lowest eigenvalue lambda_min < 0 of (K + K_G, M) with the
+  // prestress's ties (lowest_mode.h), and sigma = sqrt(-lambda_min), the growth rate of the
+  // fastest unstable mode of the frozen-contact chain [1/s]; with settings.unstable_mode only.
+  // LOBPCG's Rayleigh quotient only falls, so sigma is a lower bound on the fastest growth rate
+  // even where it stops unconverged; converged, it is an eigenvalue's (the lowest one unless
+  // the first guess holds none of the lowest mode, which rounding does not allow for long)
+  bool unstable_mode_converged = false;
+  unsigned unstable_mode_iterations = 0;
+  double unstable_mode_growth_rate = 0;
+  std::vector<double> unstable_mode_deflection; // every bead centre's y in the mode, max |.| = 1
   bool static_positive_definite() const { return static_solved && static_load_work > 0; }
   // the exponential growth rate of the largest bead |u_y - u_y(prestress)|: a least-squares fit
   // of the logarithm of its envelope over the second half of the march (up to the breach) [1/s];

@@ -343,6 +343,14 @@ void ChainParameters::declare(ParameterHandler& prm) {
   prm.declare_entry("geometric stiffness", "true", Patterns::Bool(),
                     "include the initial-stress matrix K_G of the prestress (false: the "
                     "linear elastic chain, without the P-Delta effect of its compression)");
+  prm.declare_entry("unstable mode", "false", Patterns::Bool(),
+                    "where the prestressed chain is past a buckling load (K + K_G not positive "
+                    "definite, which the static response finds by CG's first negative "
+                    "curvature), also find the fastest unstable mode of the frozen-contact chain "
+                    "by LOBPCG on (K + K_G, M), whatever its shape: its growth rate "
+                    "sqrt(-lambda_min) and every bead's deflection in it (run.json, "
+                    "unstable_mode_3d.csv; about a thousand AMG-preconditioned iterations, "
+                    "docs/chain.md Sec. 8i)");
   prm.declare_entry("compare with rigid beads", "true", Patterns::Bool(),
                     "also march the same chain as rigid beads in granular/ (the N - 2 inner "
                     "beads between two fixed beads, the same air load), rotation free and with "
@@ -622,6 +630,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
                             ? ContactKinematics::finite_rotations
                             : ContactKinematics::linear;
   march_3d.after_breach = 0;
+  march_3d.unstable_mode = prm.get_bool("unstable mode");
   compare_march_with_rigid_beads = prm.get_bool("compare with rigid beads");
   if (lifetime_3d) {
     if (!(march_3d.time_step > 0))

@@ -764,11 +764,25 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   figure("3d_lifetime_static_load_work_J", r.static_load_work);
   figure("3d_lifetime_static_positive_definite", r.static_positive_definite() ? 1.0 : 0.0);
   figure("3d_lifetime_static_cg_iterations", r.static_iterations);
-  // CG stopped at a direction of negative curvature: K + K_G not positive definite, and a lower
-  // bound on the fastest growth rate of the frozen-contact chain (chain_3d_dynamics.h)
+  // CG stopped at a direction of negative curvature: K + K_G is not positive definite, and the
+  // fastest unstable mode of the frozen-contact chain grows at sigma (chain_3d_dynamics.h)
   figure("3d_lifetime_static_negative_curvature", r.static_negative_curvature ? 1.0 : 0.0);
-  if (r.static_negative_curvature)
-    figure("3d_lifetime_static_growth_rate_bound_per_s", r.static_growth_rate_bound);
+  if (!r.unstable_mode_deflection.empty()) {
+    figure("3d_lifetime_unstable_mode_growth_rate_per_s", r.unstable_mode_growth_rate);
+    figure("3d_lifetime_unstable_mode_iterations", r.unstable_mode_iterations);
+    figure("3d_lifetime_unstable_mode_converged", r.unstable_mode_converged ? 1.0 : 0.0);
+    // the mode's symmetry about the middle of the chain: sum y_b y_(N-1-b) / sum y_b^2, +1 for a
+    // bow (the air load's own symmetry), -1 for an S
+    const auto& y = r.unstable_mode_deflection;
+    double same = 0, all = 0;
+    for (std::size_t b = 0; b < y.size(); ++b) {
+      same += y[b] * y[y.size() - 1 - b];
+      all += y[b] * y[b];
+    }
+    figure("3d_lifetime_unstable_mode_symmetry", all > 0 ? same / all : 0.0);
+    SeriesCsv csv(dir_->file("unstable_mode_3d.csv"), {"bead", "u_y / max |u_y|"});
+    for (std::size_t b = 0; b < y.size(); ++b) csv.row({double(b + 1), y[b]});
+  }
   figure("3d_lifetime_time_step_s", p_.march_3d.time_step);
   figure("3d_lifetime_steps", r.steps);
   figure("3d_lifetime_cg_iterations_per_step", r.steps ? double(r.cg_iterations) / r.steps : 0.0);

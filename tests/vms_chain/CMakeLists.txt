@@ -16,6 +16,7 @@ airgrain_add_test(chain_3d_hard_cases_test validation SOURCES chain_3d_hard_case
 airgrain_add_test(chain_3d_step_cuts_test slow SOURCES chain_3d_step_cuts_test.cc mpi_main.cc LIBS airgrain_chain)
 airgrain_add_test(tied_operator_test unit SOURCES tied_operator_test.cc LIBS airgrain_chain)
 airgrain_add_test(curvature_cg_test unit SOURCES curvature_cg_test.cc LIBS airgrain_chain)
+airgrain_add_test(lowest_mode_test unit SOURCES lowest_mode_test.cc LIBS airgrain_chain)
 airgrain_add_test(sphere_traction_test unit SOURCES sphere_traction_test.cc LIBS airgrain_chain)
 airgrain_add_test(chain_3d_stiffness_study_test slow SOURCES chain_3d_stiffness_study_test.cc mpi_main.cc LIBS airgrain_chain)
 airgrain_add_test(chain_3d_rolling_test validation SOURCES chain_3d_rolling_test.cc mpi_main.cc LIBS airgrain_chain)

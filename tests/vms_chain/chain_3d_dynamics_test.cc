@@ -256,6 +256,7 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   ms.time_step = 2e-6;
   ms.end_time = 6e-4;
   ms.output_interval = 1e-5;
+  ms.unstable_mode = true;
   const Chain3dMarchResult fe = m.march(ms);
   ASSERT_FALSE(fe.linear_solver_failed);
 
@@ -310,6 +311,7 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   // rotation are, like the frozen march's, checks at this mesh (+7 % and +4 % measured).
   Chain3dMarchSettings as = ms;
   as.contacts = MarchContacts::active_set;
+  as.unstable_mode = false;
   as.time_step = 5e-6; // within 0.2 % of 2 us in t_chain at this mesh (docs/chain.md Sec. 8c)
   const Chain3dMarchResult act = m.march(as);
   ASSERT_FALSE(act.linear_solver_failed);
@@ -347,18 +349,36 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   EXPECT_TRUE(linear.static_positive_definite()); // K is positive definite
   EXPECT_FALSE(linear.static_negative_curvature);
   EXPECT_FALSE(fe.static_positive_definite()); // K + K_G is not: the bow is past buckling
-  // CG of the static response stops at a direction d of negative curvature (curvature_cg.h), and
-  // sqrt(-d.(K + K_G)d / d.Md) bounds the fastest growth rate of the frozen-contact chain from
-  // below (the Rayleigh quotient is >= lambda_min). The march's fitted rate is that fastest mode's
-  // to a few per cent (a least-squares fit of the envelope's logarithm over the second half of
-  // the march; Newmark's own error at dt sigma = 0.03 is below 0.1 %): 5 % allowed above it.
-  std::printf("static response: %u CG iterations, negative curvature %d, growth-rate bound "
-              "%.1f 1/s (the march's %.1f 1/s)\n",
-              fe.static_iterations, int(fe.static_negative_curvature), fe.static_growth_rate_bound,
-              fe.growth_rate);
+  // CG of the static response stops at a direction of negative curvature (curvature_cg.h), and
+  // from it LOBPCG minimizes the Rayleigh quotient of (K + K_G, M) with the prestress's ties
+  // (lowest_mode.h): sqrt(-rho) is a lower bound on the growth rate of the frozen-contact chain's
+  // fastest unstable mode, and the rate of the mode it converges to. The march grows only the
+  // modes of the air load's symmetry (a bow, symmetric about the middle bead). Measured at this
+  // mesh: LOBPCG's mode is an S (antisymmetric), 14 % faster than the march's bow (15 363 against
+  // 13 443 1/s); the test holds the S's shape and the march at most 3 % (the fit's error: the
+  // envelope's logarithm over the second half of the march) above the S's rate.
+  std::printf("static response: %u CG iterations, negative curvature %d; fastest unstable mode: "
+              "%.1f 1/s (%u LOBPCG iterations, converged %d), the march's %.1f 1/s\n",
+              fe.static_iterations, int(fe.static_negative_curvature), fe.unstable_mode_growth_rate,
+              fe.unstable_mode_iterations, int(fe.unstable_mode_converged), fe.growth_rate);
   EXPECT_TRUE(fe.static_negative_curvature);
-  EXPECT_GT(fe.static_growth_rate_bound, 0.0);
-  EXPECT_LE(fe.static_growth_rate_bound, 1.05 * fe.growth_rate);
+  ASSERT_TRUE(fe.unstable_mode_converged);
+  report_measured("chain 3D march: frozen-contact growth rate / fastest unstable mode's (LOBPCG), "
+                  "at most target + tolerance (h = a/1.5)",
+                  fe.growth_rate / fe.unstable_mode_growth_rate, 1, 0.03,
+                  "lowest eigenvalue of (K + K_G, M): no mode grows faster");
+  EXPECT_LE(fe.growth_rate, 1.03 * fe.unstable_mode_growth_rate);
+  const std::vector<double>& y = fe.unstable_mode_deflection;
+  ASSERT_EQ(y.size(), 7u);
+  double same = 0, all = 0;
+  for (std::size_t b = 0; b < 7; ++b) {
+    same += y[b] * y[6 - b];
+    all += y[b] * y[b];
+  }
+  std::printf("fastest unstable mode's bead deflections:");
+  for (double v : y) std::printf(" %.3f", v);
+  std::printf(" (symmetry %.4f)\n", same / all);
+  EXPECT_LT(same / all, -0.99); // an S: the mirror image about the middle bead is its negative
 }
 
 // The contacts by active set (chain_3d_dynamics.h) where they open and close: the middle of three

@@ -162,6 +162,41 @@ void expect_same_march(const std::vector<std::vector<double>>& a,
 }
 } // namespace
 
+// Five beads past their buckling load (docs/chain.md §8i): the static response stops at CG's
+// first negative curvature, and Lifetime/unstable mode = true finds the fastest unstable mode by
+// LOBPCG. The chain is symmetric about its middle bead, so a mode of a simple eigenvalue is a
+// bow or an S: its symmetry figure is +1 or -1 (to LOBPCG's residual), and unstable_mode_3d.csv
+// holds one row per bead with the largest |u_y| = 1.
+TEST(ChainRun, ThreeDimensionalUnstableModeOfAChainPastBuckling) {
+  const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_unstable_mode_test";
+  fs::remove_all(out);
+  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
+  ASSERT_EQ(run(scene + " --output " + out.string() + " --set \"Chain/number of beads=5\"" +
+                " --set \"Prestress/3D/cells per contact radius=1\"" +
+                " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
+                " --set \"Prestress/3D/Lifetime/end time=2e-6\"" +
+                " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"" +
+                " --set \"Prestress/3D/Lifetime/unstable mode=true\""),
+            0);
+  const fs::path json = out / "run.json";
+  EXPECT_EQ(json_figure(json, "3d_lifetime_static_negative_curvature"), 1);
+  EXPECT_EQ(json_figure(json, "3d_lifetime_static_positive_definite"), 0);
+  EXPECT_EQ(json_figure(json, "3d_lifetime_unstable_mode_converged"), 1);
+  // of the order of the 5-bead chain's breakage (growth near 1.5e4 1/s, §8g)
+  EXPECT_GT(json_figure(json, "3d_lifetime_unstable_mode_growth_rate_per_s"), 1e3);
+  EXPECT_LT(json_figure(json, "3d_lifetime_unstable_mode_growth_rate_per_s"), 1e6);
+  EXPECT_NEAR(std::abs(json_figure(json, "3d_lifetime_unstable_mode_symmetry")), 1.0, 1e-3);
+  const auto rows = csv_rows(out / "unstable_mode_3d.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  double largest = 0;
+  for (const auto& row : rows) largest = std::max(largest, std::abs(row[1]));
+  EXPECT_DOUBLE_EQ(largest, 1.0);
+  // the clamped end beads hardly move (their free hemispheres deform: 1e-6 of the largest at 7
+  // beads)
+  EXPECT_LT(std::abs(rows[0][1]), 1e-3);
+  EXPECT_LT(std::abs(rows[4][1]), 1e-3);
+}
+
 // The 3D chain's own lifetime (Prestress/3D/Lifetime, docs/chain.md §8b): four beads at h = a/1.5
 // marched for 20 us write lifetime_3d.csv (one row per output, the prestress's overlap at t = 0)
 // and displacement_3d.png, run.json the march's and the rigid-bead chains' figures; the march is
@@ -205,6 +240,7 @@ TEST(ChainRun, ThreeDimensionalChainLifetimeMarch) {
   // buckling load (K + K_G positive definite), at 0.89 of it in the bow (amplification 8.9)
   const double amplification = json_figure(out / "run.json", "3d_lifetime_static_amplification");
   EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_static_positive_definite"), 1);
+  EXPECT_EQ(json_figure(out / "run.json", "3d_lifetime_static_negative_curvature"), 0);
   EXPECT_GT(amplification, 1.0);
   EXPECT_EQ(run(scene + " --output " + out.string() + "_x" + small +
                 " --set \"Prestress/3D/end supports=walls\""),
