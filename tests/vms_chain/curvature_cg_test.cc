@@ -50,19 +50,27 @@ Vector<double> load(unsigned n) {
   return b;
 }
 
+// A x = b for the matrix of the given spectrum and b = load(n), unpreconditioned, to 1e-12
+struct Solved {
+  FullMatrix<double> a;
+  Vector<double> b, x;
+  CurvatureCgResult r;
+};
+Solved solve_with_spectrum(const std::vector<double>& eigenvalues) {
+  Solved s{symmetric_with_eigenvalues(eigenvalues), load(eigenvalues.size()), {}, {}};
+  s.r = solve_cg_or_find_negative_curvature(s.a, s.x, s.b, PreconditionIdentity(), 100, 1e-12);
+  return s;
+}
+
 TEST(CurvatureCg, SolvesAPositiveDefiniteSystem) {
   std::vector<double> ev;
   for (unsigned k = 0; k < 20; ++k) ev.push_back(1.0 + 9.0 * k / 19); // condition number 10
-  const FullMatrix<double> a = symmetric_with_eigenvalues(ev);
-  const Vector<double> b = load(20);
-  Vector<double> x;
-  const CurvatureCgResult r =
-      solve_cg_or_find_negative_curvature(a, x, b, PreconditionIdentity(), 100, 1e-12);
-  ASSERT_EQ(r.outcome, Outcome::converged);
-  EXPECT_LE(r.iterations, 20u); // n in exact arithmetic; 20 well-separated eigenvalues
+  const Solved s = solve_with_spectrum(ev);
+  ASSERT_EQ(s.r.outcome, Outcome::converged);
+  EXPECT_LE(s.r.iterations, 20u); // n in exact arithmetic; 20 well-separated eigenvalues
   Vector<double> res(20);
-  a.vmult(res, x);
-  res -= b;
+  s.a.vmult(res, s.x);
+  res -= s.b;
   EXPECT_LT(res.l2_norm(), 1e-12); // the tolerance asked for, on the true residual
 }
 
@@ -70,15 +78,12 @@ TEST(CurvatureCg, StopsAtNegativeCurvatureOfAnIndefiniteSystem) {
   std::vector<double> ev;
   for (unsigned k = 0; k < 20; ++k) ev.push_back(1.0 + k);
   ev[7] = -0.5; // one negative eigenvalue among 19 positive ones
-  const FullMatrix<double> a = symmetric_with_eigenvalues(ev);
-  const Vector<double> b = load(20);
-  Vector<double> x;
-  const CurvatureCgResult r =
-      solve_cg_or_find_negative_curvature(a, x, b, PreconditionIdentity(), 100, 1e-12);
+  const Solved s = solve_with_spectrum(ev);
+  const CurvatureCgResult& r = s.r;
   ASSERT_EQ(r.outcome, Outcome::negative_curvature);
   ASSERT_EQ(r.direction.size(), 20u);
   Vector<double> ad(20);
-  a.vmult(ad, r.direction);
+  s.a.vmult(ad, r.direction);
   const double rayleigh = (r.direction * ad) / (r.direction * r.direction);
   EXPECT_LE(rayleigh, 0.0);
   // the Rayleigh quotient lies in [lambda_min, lambda_max]: a bound on the negative eigenvalue
