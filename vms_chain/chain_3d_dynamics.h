@@ -84,8 +84,8 @@ struct Chain3dMarchSettings {
   double newmark_gamma = 0.6;                               // >= 1/2; beta = (gamma + 1/2)^2 / 4
   bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
   // where K + K_G is not positive definite: also find its fastest unstable mode (LOBPCG on
-  // (K + K_G, M), lowest_mode.h; costs about as many AMG-preconditioned products as a thousand CG
-  // iterations, so it is asked for)
+  // (K + K_G, M), lowest_mode.h; 1 500 to 4 000 AMG-preconditioned iterations at 7 to 11 beads,
+  // more than the march's setup, so it is asked for)
   bool unstable_mode = false;
   bool stop_at_breach = true;
   double after_breach = 0; // [s] marched past the breach
@@ -167,12 +167,14 @@ struct Chain3dMarchResult {
   // prestress's ties (lowest_mode.h), and sigma = sqrt(-lambda_min), the growth rate of the
   // fastest unstable mode of the frozen-contact chain [1/s]; with settings.unstable_mode only.
   // LOBPCG's Rayleigh quotient only falls, so sigma is a lower bound on the fastest growth rate
-  // even where it stops unconverged; converged, it is an eigenvalue's (the lowest one unless
-  // the first guess holds none of the lowest mode, which rounding does not allow for long)
+  // even where it stops unconverged; converged, it is an eigenvalue's, as a rule the lowest one
+  // (a block of one has no guarantee: docs/chain.md Sec. 8i saw it pause at a higher one)
   bool unstable_mode_converged = false;
   unsigned unstable_mode_iterations = 0;
   double unstable_mode_growth_rate = 0;
-  std::vector<double> unstable_mode_deflection; // every bead centre's y in the mode, max |.| = 1
+  // every bead centre's y in the mode, max |.| = 1 (the mode of a y load's CG direction lies in
+  // the x-y plane; its twin in x-z, the same by the mesh's symmetry, is not sought)
+  std::vector<double> unstable_mode_deflection;
   bool static_positive_definite() const { return static_solved && static_load_work > 0; }
   // the exponential growth rate of the largest bead |u_y - u_y(prestress)|: a least-squares fit
   // of the logarithm of its envelope over the second half of the march (up to the breach) [1/s];

@@ -349,8 +349,8 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "curvature), also find the fastest unstable mode of the frozen-contact chain "
                     "by LOBPCG on (K + K_G, M), whatever its shape: its growth rate "
                     "sqrt(-lambda_min) and every bead's deflection in it (run.json, "
-                    "unstable_mode_3d.csv; about a thousand AMG-preconditioned iterations, "
-                    "docs/chain.md Sec. 8i)");
+                    "unstable_mode_3d.csv; 1500 to 4000 AMG-preconditioned iterations at 7 to 11 "
+                    "beads, docs/chain.md Sec. 8i)");
   prm.declare_entry("compare with rigid beads", "true", Patterns::Bool(),
                     "also march the same chain as rigid beads in granular/ (the N - 2 inner "
                     "beads between two fixed beads, the same air load), rotation free and with "
