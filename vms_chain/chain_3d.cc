@@ -35,6 +35,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -133,6 +134,34 @@ struct ContactPair {
   bool wall() const { return !(has_a && has_b); }
   const Node& bead_node() const { return has_b ? b : a; }
 };
+
+// LOBPCG's first guesses for the k lowest modes of (K + K_G, M) (lowest_mode.h): CG's direction
+// of negative curvature, then T r_j for vectors r_j with entries uniform in [-1, 1] from a fixed
+// seed (the same on every MPI rank; smooth after the AMG V-cycle T). Not the air load, T f: it
+// has the load's symmetry, as CG's direction has, and the modes of the other symmetry (the S of
+// docs/chain.md Sec. 8i) then come in by rounding only (a block of two from the two took 5 000
+// iterations on the 7-bead chain, where CG's direction and T r took 171). lowest_modes zeroes
+// their constrained entries.
+//
+// The block holds two more than the modes wanted: with them one mode of the 7-bead chain (h =
+// a/1.5) took 171 iterations in a block of three, 646 alone, and two 117 in a block of four,
+// 3 042 in a block of two (docs/chain.md Sec. 8j).
+constexpr unsigned unstable_mode_guards = 2;
+template <typename Preconditioner>
+std::vector<Vector<double>> unstable_mode_guesses(const Vector<double>& cg_direction,
+                                                  const Preconditioner& t, unsigned k) {
+  std::vector<Vector<double>> x{cg_direction};
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vector<double> r(cg_direction.size());
+  while (x.size() < k) {
+    for (auto& e : r) e = u(rng);
+    Vector<double> tr(r.size());
+    t.vmult(tr, r);
+    x.push_back(std::move(tr));
+  }
+  return x;
+}
 
 } // namespace
 
@@ -1206,23 +1235,30 @@ struct Chain3dModel::Impl {
       } else if (cg.outcome == CurvatureCgResult::Outcome::negative_curvature) {
         out.static_negative_curvature = true;
         if (ms.unstable_mode) {
-          Vector<double> d = cg.direction;
-          c.set_zero(d);
-          const LowestMode mode = lowest_mode(
-              kc_op, mc_op, ReplicatedAmg(amg_static, *rows),
-              [&](Vector<double>& v) { c.set_zero(v); }, std::move(d), 5000, 1e-6);
-          out.unstable_mode_converged = mode.converged;
-          out.unstable_mode_iterations = mode.iterations;
-          out.unstable_mode_growth_rate = mode.eigenvalue < 0 ? std::sqrt(-mode.eigenvalue) : 0.0;
-          Vector<double> x = mode.mode;
-          c.distribute(x);
-          double largest = 0;
-          for (const auto& ctr : centres_of(x)) {
-            out.unstable_mode_deflection.push_back(ctr[1]);
-            largest = std::max(largest, std::abs(ctr[1]));
+          const ReplicatedAmg amg_static_op(amg_static, *rows);
+          const LowestModes modes = lowest_modes(
+              kc_op, mc_op, amg_static_op, [&](Vector<double>& v) { c.set_zero(v); },
+              unstable_mode_guesses(cg.direction, amg_static_op,
+                                    ms.unstable_modes + unstable_mode_guards),
+              5000, 1e-6, ms.unstable_modes);
+          out.unstable_modes_converged = modes.converged;
+          out.unstable_mode_iterations = modes.iterations;
+          for (std::size_t j = 0; j < modes.modes.size(); ++j) {
+            Chain3dMarchResult::UnstableMode mode;
+            mode.eigenvalue = modes.eigenvalues[j];
+            mode.growth_rate = mode.eigenvalue < 0 ? std::sqrt(-mode.eigenvalue) : 0.0;
+            mode.converged = modes.mode_converged[j];
+            Vector<double> x = modes.modes[j];
+            c.distribute(x);
+            double largest = 0;
+            for (const auto& ctr : centres_of(x)) {
+              mode.deflection.push_back(ctr[1]);
+              largest = std::max(largest, std::abs(ctr[1]));
+            }
+            if (largest > 0)
+              for (double& y : mode.deflection) y /= largest;
+            out.unstable_modes.push_back(std::move(mode));
           }
-          if (largest > 0)
-            for (double& y : out.unstable_mode_deflection) y /= largest;
         }
       }
     }
@@ -1239,10 +1275,9 @@ struct Chain3dModel::Impl {
       out.static_deflection = piece.static_deflection;
       out.static_iterations = piece.static_iterations;
       out.static_negative_curvature = piece.static_negative_curvature;
-      out.unstable_mode_converged = piece.unstable_mode_converged;
+      out.unstable_modes = piece.unstable_modes;
+      out.unstable_modes_converged = piece.unstable_modes_converged;
       out.unstable_mode_iterations = piece.unstable_mode_iterations;
-      out.unstable_mode_growth_rate = piece.unstable_mode_growth_rate;
-      out.unstable_mode_deflection = piece.unstable_mode_deflection;
       out.setup_seconds = piece.setup_seconds;
       out.interrupted = false;
       out.resumed_from = from->step;

@@ -70,7 +70,7 @@ struct Chain3dMarchState;
 
 struct Chain3dMarchSettings {
   MarchContacts contacts = MarchContacts::active_set;
-  unsigned max_contact_iterations = 100;                    // active_set: per time step
+  unsigned max_contact_iterations = 100; // active_set: per time step
   // active_set: a step whose contacts do not settle in max_contact_iterations, or run away (a
   // gap's rigid-motion part beyond R / 20, or a force that is not finite), is done again as two
   // steps of half the size, down to time_step / 2^max_step_cuts (0: never; the cutback of
@@ -83,10 +83,13 @@ struct Chain3dMarchSettings {
   double output_interval = 1e-5;                            // [s] (a multiple of dt is used)
   double newmark_gamma = 0.6;                               // >= 1/2; beta = (gamma + 1/2)^2 / 4
   bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
-  // where K + K_G is not positive definite: also find its fastest unstable mode (LOBPCG on
-  // (K + K_G, M), lowest_mode.h; 1 500 to 4 000 AMG-preconditioned iterations at 7 to 11 beads,
-  // more than the march's setup, so it is asked for)
+  // where K + K_G is not positive definite: also find its fastest unstable modes (LOBPCG on
+  // (K + K_G, M), lowest_mode.h; 1 500 to 4 000 AMG-preconditioned iterations at 7 to 11 beads
+  // with a block of one, more than the march's setup, so it is asked for)
   bool unstable_mode = false;
+  // how many of the lowest modes LOBPCG finds (its block holds two more: chain_3d.cc); the first
+  // guesses are CG's direction and fixed-seed random vectors
+  unsigned unstable_modes = 1;
   bool stop_at_breach = true;
   double after_breach = 0; // [s] marched past the breach
   // called after every step with the step number and its time (a terminal's progress display)
@@ -132,12 +135,12 @@ struct Chain3dMarchResult {
   unsigned long contact_iterations = 0; // active_set: the active-set iterations of all steps
   unsigned unconverged_steps = 0;       // active_set: steps whose active set did not settle in time
                                         // (at the smallest step size max_step_cuts allows)
-  unsigned cut_steps = 0;           // active_set: steps done in pieces (max_step_cuts)
-  double smallest_time_step = 0;    // the smallest (sub)step taken [s]
+  unsigned cut_steps = 0;               // active_set: steps done in pieces (max_step_cuts)
+  double smallest_time_step = 0;        // the smallest (sub)step taken [s]
   // active_set: the contacts ran away even at the smallest step: the march stopped after `steps`
   // steps, and no t_chain is given (breached stays false)
   bool diverged = false;
-  unsigned amg_rebuilds = 0;            // active_set: AMG hierarchies built after the first
+  unsigned amg_rebuilds = 0; // active_set: AMG hierarchies built after the first
   bool breached = false;
   double chain_lifetime = -1; // t_chain [s]
   int breach_contact = -1;
@@ -163,18 +166,25 @@ struct Chain3dMarchResult {
   std::vector<double> static_deflection;
   unsigned static_iterations = 0; // CG's, to convergence or to the negative curvature
   bool static_negative_curvature = false;
-  // with a negative curvature: the lowest eigenvalue lambda_min < 0 of (K + K_G, M) with the
-  // prestress's ties (lowest_mode.h), and sigma = sqrt(-lambda_min), the growth rate of the
-  // fastest unstable mode of the frozen-contact chain [1/s]; with settings.unstable_mode only.
-  // LOBPCG's Rayleigh quotient only falls, so sigma is a lower bound on the fastest growth rate
+  // with a negative curvature: the lowest eigenvalues lambda_1 <= lambda_2 <= ... of (K + K_G,
+  // M) with the prestress's ties (lowest_mode.h, settings.unstable_modes of them), and for each
+  // lambda_j < 0 sigma_j = sqrt(-lambda_j), the growth rate of an unstable mode of the
+  // frozen-contact chain [1/s] (0 for lambda_j >= 0); with settings.unstable_mode only.
+  // LOBPCG's lowest Ritz value only falls, so sigma_1 is a lower bound on the fastest growth rate
   // even where it stops unconverged; converged, it is an eigenvalue's, as a rule the lowest one
-  // (a block of one has no guarantee: docs/chain.md Sec. 8i saw it pause at a higher one)
-  bool unstable_mode_converged = false;
+  // (a block of one has no guarantee: docs/chain.md Sec. 8i saw it pause at a higher one; a
+  // block of k converges to the k lowest).
+  struct UnstableMode {
+    double eigenvalue = 0; // lambda_j [1/s^2]
+    double growth_rate = 0;
+    bool converged = false;
+    // every bead centre's y in the mode, max |.| = 1 (the half model, u_z = 0 on z = 0, holds
+    // the modes in the x-y plane only: their twins in x-z are not in it)
+    std::vector<double> deflection;
+  };
+  std::vector<UnstableMode> unstable_modes; // ascending lambda: [0] is the fastest
+  bool unstable_modes_converged = false;    // every one of them
   unsigned unstable_mode_iterations = 0;
-  double unstable_mode_growth_rate = 0;
-  // every bead centre's y in the mode, max |.| = 1 (the mode of a y load's CG direction lies in
-  // the x-y plane; its twin in x-z, the same by the mesh's symmetry, is not sought)
-  std::vector<double> unstable_mode_deflection;
   bool static_positive_definite() const { return static_solved && static_load_work > 0; }
   // the exponential growth rate of the largest bead |u_y - u_y(prestress)|: a least-squares fit
   // of the logarithm of its envelope over the second half of the march (up to the breach) [1/s];

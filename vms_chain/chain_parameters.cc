@@ -351,6 +351,12 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "sqrt(-lambda_min) and every bead's deflection in it (run.json, "
                     "unstable_mode_3d.csv; 1500 to 4000 AMG-preconditioned iterations at 7 to 11 "
                     "beads, docs/chain.md Sec. 8i)");
+  prm.declare_entry("unstable modes", "1", Patterns::Integer(1, 16),
+                    "with unstable mode = true: how many of the lowest modes of (K + K_G, M) "
+                    "LOBPCG finds (1: the fastest). Its block holds two more, from fixed-seed "
+                    "random guesses beside CG's direction, which make it converge to the "
+                    "lowest and faster (docs/chain.md Sec. 8j); run.json and unstable_mode_3d.csv "
+                    "give each mode's growth rate, symmetry and shape");
   prm.declare_entry("compare with rigid beads", "true", Patterns::Bool(),
                     "also march the same chain as rigid beads in granular/ (the N - 2 inner "
                     "beads between two fixed beads, the same air load), rotation free and with "
@@ -631,6 +637,7 @@ void ChainParameters::parse(ParameterHandler& prm, const std::string& file) {
                             : ContactKinematics::linear;
   march_3d.after_breach = 0;
   march_3d.unstable_mode = prm.get_bool("unstable mode");
+  march_3d.unstable_modes = unsigned(prm.get_integer("unstable modes"));
   compare_march_with_rigid_beads = prm.get_bool("compare with rigid beads");
   if (lifetime_3d) {
     if (!(march_3d.time_step > 0))

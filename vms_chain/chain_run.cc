@@ -767,21 +767,38 @@ int ChainRun::run_lifetime_3d(Chain3dModel& chain, const Chain3dSettings& s,
   // CG stopped at a direction of negative curvature: K + K_G is not positive definite, and the
   // fastest unstable mode of the frozen-contact chain grows at sigma (chain_3d_dynamics.h)
   figure("3d_lifetime_static_negative_curvature", r.static_negative_curvature ? 1.0 : 0.0);
-  if (!r.unstable_mode_deflection.empty()) {
-    figure("3d_lifetime_unstable_mode_growth_rate_per_s", r.unstable_mode_growth_rate);
+  if (!r.unstable_modes.empty()) {
+    // the fastest mode as 3d_lifetime_unstable_mode_*, the j-th (j >= 2, Lifetime/unstable
+    // modes > 1) as 3d_lifetime_unstable_mode_<j>_*
     figure("3d_lifetime_unstable_mode_iterations", r.unstable_mode_iterations);
-    figure("3d_lifetime_unstable_mode_converged", r.unstable_mode_converged ? 1.0 : 0.0);
-    // the mode's symmetry about the middle of the chain: sum y_b y_(N-1-b) / sum y_b^2, +1 for a
-    // bow (the air load's own symmetry), -1 for an S
-    const auto& y = r.unstable_mode_deflection;
-    double same = 0, all = 0;
-    for (std::size_t b = 0; b < y.size(); ++b) {
-      same += y[b] * y[y.size() - 1 - b];
-      all += y[b] * y[b];
+    figure("3d_lifetime_unstable_modes_converged", r.unstable_modes_converged ? 1.0 : 0.0);
+    std::vector<std::string> columns{"bead"};
+    for (std::size_t j = 0; j < r.unstable_modes.size(); ++j) {
+      const auto& mode = r.unstable_modes[j];
+      const std::string key =
+          "3d_lifetime_unstable_mode" + (j == 0 ? std::string() : "_" + std::to_string(j + 1));
+      figure(key + "_growth_rate_per_s", mode.growth_rate);
+      figure(key + "_eigenvalue_per_s2", mode.eigenvalue);
+      figure(key + "_converged", mode.converged ? 1.0 : 0.0);
+      // the mode's symmetry about the middle of the chain: sum y_b y_(N-1-b) / sum y_b^2, +1
+      // for a bow (the air load's own symmetry), -1 for an S
+      const auto& y = mode.deflection;
+      double same = 0, all = 0;
+      for (std::size_t b = 0; b < y.size(); ++b) {
+        same += y[b] * y[y.size() - 1 - b];
+        all += y[b] * y[b];
+      }
+      figure(key + "_symmetry", all > 0 ? same / all : 0.0);
+      columns.push_back(j == 0 ? std::string("u_y / max |u_y|")
+                               : "mode " + std::to_string(j + 1) + " u_y / max |u_y|");
     }
-    figure("3d_lifetime_unstable_mode_symmetry", all > 0 ? same / all : 0.0);
-    SeriesCsv csv(dir_->file("unstable_mode_3d.csv"), {"bead", "u_y / max |u_y|"});
-    for (std::size_t b = 0; b < y.size(); ++b) csv.row({double(b + 1), y[b]});
+    // one row per bead: the bead, then each mode's u_y, fastest first
+    SeriesCsv csv(dir_->file("unstable_mode_3d.csv"), columns);
+    for (std::size_t b = 0; b < r.unstable_modes[0].deflection.size(); ++b) {
+      std::vector<double> row{double(b + 1)};
+      for (const auto& mode : r.unstable_modes) row.push_back(mode.deflection[b]);
+      csv.row(row);
+    }
   }
   figure("3d_lifetime_time_step_s", p_.march_3d.time_step);
   figure("3d_lifetime_steps", r.steps);

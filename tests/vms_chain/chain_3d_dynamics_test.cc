@@ -257,6 +257,7 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   ms.end_time = 6e-4;
   ms.output_interval = 1e-5;
   ms.unstable_mode = true;
+  ms.unstable_modes = 2;
   const Chain3dMarchResult fe = m.march(ms);
   ASSERT_FALSE(fe.linear_solver_failed);
 
@@ -350,35 +351,53 @@ TEST(Chain3dDynamics, SevenBeadChainBucklesBetweenFreeRotationAndThePinnedPatch)
   EXPECT_FALSE(linear.static_negative_curvature);
   EXPECT_FALSE(fe.static_positive_definite()); // K + K_G is not: the bow is past buckling
   // CG of the static response stops at a direction of negative curvature (curvature_cg.h), and
-  // from it LOBPCG minimizes the Rayleigh quotient of (K + K_G, M) with the prestress's ties
-  // (lowest_mode.h): sqrt(-rho) is a lower bound on the growth rate of the frozen-contact chain's
-  // fastest unstable mode, and the rate of the mode it converges to. The march grows only the
-  // modes of the air load's symmetry (a bow, symmetric about the middle bead). Measured at this
-  // mesh: LOBPCG's mode is an S (antisymmetric), 14 % faster than the march's bow (15 363 against
-  // 13 443 1/s); the test holds the S's shape and the march at most 3 % (the fit's error: the
-  // envelope's logarithm over the second half of the march) above the S's rate.
-  std::printf("static response: %u CG iterations, negative curvature %d; fastest unstable mode: "
-              "%.1f 1/s (%u LOBPCG iterations, converged %d), the march's %.1f 1/s\n",
-              fe.static_iterations, int(fe.static_negative_curvature), fe.unstable_mode_growth_rate,
-              fe.unstable_mode_iterations, int(fe.unstable_mode_converged), fe.growth_rate);
+  // from it and two random guesses LOBPCG finds the two lowest eigenpairs of (K + K_G, M) with
+  // the prestress's ties (lowest_mode.h): sigma_j = sqrt(-lambda_j), the growth rates of the
+  // frozen-contact chain's unstable modes. Measured at this mesh (docs/chain.md Sec. 8j): the
+  // fastest is an S (antisymmetric about the middle bead), 15 363 1/s; the second a bow
+  // (symmetric), 11 844 1/s; the third and fourth are stable. The air load is symmetric and
+  // drives the bow only, so the march is the bow's u ~ c (cosh(sigma_2 t) - 1) (from rest under a
+  // step load) plus the bounded response of the stable modes: the march's fitted growth rate
+  // must be that of cosh(sigma_2 t) - 1 fitted the same way (the same samples and window), not
+  // sigma_2 itself (coth(sigma t / 2) > 1: +9 % here).
+  const auto symmetry = [](const std::vector<double>& y) {
+    double same = 0, all = 0;
+    for (std::size_t b = 0; b < y.size(); ++b) {
+      same += y[b] * y[y.size() - 1 - b];
+      all += y[b] * y[b];
+    }
+    return same / all;
+  };
+  ASSERT_EQ(fe.unstable_modes.size(), 2u);
+  const auto& fastest = fe.unstable_modes[0];
+  const auto& bow = fe.unstable_modes[1];
+  std::printf("static response: %u CG iterations, negative curvature %d; unstable modes: %.1f "
+              "1/s (symmetry %.4f) and %.1f 1/s (symmetry %.4f), %u LOBPCG iterations, converged "
+              "%d; the march's %.1f 1/s\n",
+              fe.static_iterations, int(fe.static_negative_curvature), fastest.growth_rate,
+              symmetry(fastest.deflection), bow.growth_rate, symmetry(bow.deflection),
+              fe.unstable_mode_iterations, int(fe.unstable_modes_converged), fe.growth_rate);
   EXPECT_TRUE(fe.static_negative_curvature);
-  ASSERT_TRUE(fe.unstable_mode_converged);
-  report_measured("chain 3D march: frozen-contact growth rate / fastest unstable mode's (LOBPCG), "
-                  "at most target + tolerance (h = a/1.5)",
-                  fe.growth_rate / fe.unstable_mode_growth_rate, 1, 0.03,
-                  "lowest eigenvalue of (K + K_G, M): no mode grows faster");
-  EXPECT_LE(fe.growth_rate, 1.03 * fe.unstable_mode_growth_rate);
-  const std::vector<double>& y = fe.unstable_mode_deflection;
-  ASSERT_EQ(y.size(), 7u);
-  double same = 0, all = 0;
-  for (std::size_t b = 0; b < 7; ++b) {
-    same += y[b] * y[6 - b];
-    all += y[b] * y[b];
-  }
-  std::printf("fastest unstable mode's bead deflections:");
-  for (double v : y) std::printf(" %.3f", v);
-  std::printf(" (symmetry %.4f)\n", same / all);
-  EXPECT_LT(same / all, -0.99); // an S: the mirror image about the middle bead is its negative
+  ASSERT_TRUE(fe.unstable_modes_converged);
+  ASSERT_EQ(fastest.deflection.size(), 7u);
+  EXPECT_LT(symmetry(fastest.deflection), -0.99); // an S: its mirror image is its negative
+  EXPECT_GT(symmetry(bow.deflection), 0.99);      // a bow: its own mirror image
+  EXPECT_GT(fastest.growth_rate, bow.growth_rate);
+  std::vector<double> cosh_model;
+  for (double t : fe.time) cosh_model.push_back(std::cosh(bow.growth_rate * t) - 1);
+  const double t_end = fe.chain_lifetime;
+  const double bow_fit = exponential_growth_rate(fe.time, cosh_model, 0.5 * t_end, t_end);
+  report_measured("chain 3D march: frozen-contact growth rate / that of the bow mode's cosh "
+                  "(LOBPCG's second mode, fitted alike) - 1 (h = a/1.5)",
+                  fe.growth_rate / bow_fit - 1, 0, 0.06,
+                  "second eigenvalue of (K + K_G, M): the mode the symmetric load drives");
+  // 6 %: the stable symmetric modes' bounded response, which the largest bead's envelope holds
+  // beside the bow (measured +4 %)
+  EXPECT_NEAR(fe.growth_rate / bow_fit, 1.0, 0.06);
+  // and no mode grows faster than the fastest: the march stays below the S's cosh fitted alike
+  for (std::size_t i = 0; i < fe.time.size(); ++i)
+    cosh_model[i] = std::cosh(fastest.growth_rate * fe.time[i]) - 1;
+  EXPECT_LT(fe.growth_rate, exponential_growth_rate(fe.time, cosh_model, 0.5 * t_end, t_end));
 }
 
 // The contacts by active set (chain_3d_dynamics.h) where they open and close: the middle of three

@@ -1,8 +1,10 @@
-// The lowest eigenpair of a symmetric pencil by LOBPCG (vms_chain/lowest_mode.h), against a dense
-// generalized eigensolver (Eigen's, Cholesky of M and the symmetric QR algorithm): an indefinite
-// A with a diagonal M, from a first guess that only has negative curvature (as the march's
-// static response hands it over), and the same with constrained entries projected out, which
-// must give the eigenvalue of the pencil with those rows and columns removed.
+// The lowest eigenpairs of a symmetric pencil by LOBPCG (vms_chain/lowest_mode.h), against a
+// dense generalized eigensolver (Eigen's, Cholesky of M and the symmetric QR algorithm): an
+// indefinite A with a diagonal M, from a first guess that only has negative curvature (as the
+// march's static response hands it over); the same with constrained entries projected out, which
+// must give the eigenvalue of the pencil with those rows and columns removed; a block of four,
+// which must give the four lowest; and a first guess that is a higher eigenvector, where a block
+// of one stops at once at the wrong eigenvalue and a block of two finds the lowest.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -110,6 +112,85 @@ TEST(LowestMode, ProjectedEntriesGiveThePencilWithoutThem) {
   ASSERT_TRUE(r.converged);
   EXPECT_NEAR(r.eigenvalue, reference, 1e-11 * n);
   for (unsigned i : fixed) EXPECT_EQ(r.mode(i), 0.0);
+}
+
+Eigen::VectorXd dense_eigenvalues(const Eigen::MatrixXd& a, const Eigen::MatrixXd& m) {
+  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(a, m).eigenvalues();
+}
+
+// guesses with entries from a fixed-seed generator (what the march hands over beside CG's
+// direction)
+std::vector<Vector<double>> random_guesses(unsigned n, unsigned k) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vector<double>> x(k, Vector<double>(n));
+  for (auto& v : x)
+    for (unsigned i = 0; i < n; ++i) v(i) = u(rng);
+  return x;
+}
+
+TEST(LowestModes, ABlockOfFourGivesTheFourLowestEigenpairs) {
+  const unsigned n = 40;
+  const Pencil p = indefinite_pencil(n);
+  const Eigen::VectorXd reference = dense_eigenvalues(p.ea, p.em);
+  const LowestModes r = lowest_modes(
+      p.a, p.m, PreconditionIdentity(), [](Vector<double>&) {}, random_guesses(n, 4), 300, 1e-10);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.modes.size(), 4u);
+  for (unsigned j = 0; j < 4; ++j) {
+    EXPECT_TRUE(r.mode_converged[j]);
+    // as for one mode: the dense reference's rounding, 1e-13 of the spectrum's width
+    EXPECT_NEAR(r.eigenvalues[j], reference(j), 1e-11 * n) << "mode " << j;
+  }
+  // two of them wanted, the other two guarding: the same two come back
+  const LowestModes two = lowest_modes(
+      p.a, p.m, PreconditionIdentity(), [](Vector<double>&) {}, random_guesses(n, 4), 300, 1e-10,
+      2);
+  ASSERT_TRUE(two.converged);
+  ASSERT_EQ(two.modes.size(), 2u);
+  for (unsigned j = 0; j < 2; ++j) EXPECT_NEAR(two.eigenvalues[j], reference(j), 1e-11 * n);
+  // M-orthonormal: the Ritz vectors of an M-orthonormal basis, renormalized
+  Vector<double> mx(n);
+  for (unsigned i = 0; i < 4; ++i) {
+    p.m.vmult(mx, r.modes[i]);
+    for (unsigned j = 0; j < 4; ++j)
+      EXPECT_NEAR(r.modes[j] * mx, i == j ? 1.0 : 0.0, 1e-9) << i << ", " << j;
+  }
+}
+
+// The failure a block guards against (docs/chain.md Sec. 8i): from an exact eigenvector of the
+// second eigenvalue the residual of a block of one is zero, and it reports that eigenvalue as
+// converged; a block of two, that vector and a random one, converges to the lowest two.
+TEST(LowestModes, ABlockFindsTheLowestModeWhereABlockOfOneStopsAtAHigherOne) {
+  const unsigned n = 40;
+  const Pencil p = indefinite_pencil(n);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dense(p.ea, p.em);
+  Vector<double> second(n);
+  for (unsigned i = 0; i < n; ++i) second(i) = dense.eigenvectors()(i, 1);
+  const LowestMode one = lowest_mode(
+      p.a, p.m, PreconditionIdentity(), [](Vector<double>&) {}, second, 300, 1e-8);
+  EXPECT_TRUE(one.converged);
+  EXPECT_NEAR(one.eigenvalue, dense.eigenvalues()(1), 1e-10 * n);
+  std::vector<Vector<double>> guesses{second, random_guesses(n, 1)[0]};
+  const LowestModes two = lowest_modes(
+      p.a, p.m, PreconditionIdentity(), [](Vector<double>&) {}, guesses, 300, 1e-10);
+  ASSERT_TRUE(two.converged);
+  EXPECT_NEAR(two.eigenvalues[0], dense.eigenvalues()(0), 1e-11 * n);
+  EXPECT_NEAR(two.eigenvalues[1], dense.eigenvalues()(1), 1e-11 * n);
+  EXPECT_LT(two.eigenvalues[0], 0.0);
+}
+
+TEST(LowestModes, DependentGuessesGiveFewerModes) {
+  const unsigned n = 40;
+  const Pencil p = indefinite_pencil(n);
+  std::vector<Vector<double>> guesses = random_guesses(n, 2);
+  guesses.push_back(guesses[0]); // the same direction twice
+  guesses.back() *= 3.0;
+  const LowestModes r = lowest_modes(
+      p.a, p.m, PreconditionIdentity(), [](Vector<double>&) {}, guesses, 300, 1e-10);
+  EXPECT_EQ(r.modes.size(), 2u);
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.eigenvalues[0], dense_lowest(p.ea, p.em), 1e-11 * n);
 }
 
 } // namespace
