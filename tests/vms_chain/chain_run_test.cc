@@ -167,17 +167,21 @@ void expect_same_march(const std::vector<std::vector<double>>& a,
 // LOBPCG. The chain is symmetric about its middle bead, so a mode of a simple eigenvalue is a
 // bow or an S: its symmetry figure is +1 or -1 (to LOBPCG's residual), and unstable_mode_3d.csv
 // holds one row per bead with the largest |u_y| = 1.
+std::string unstable_mode_scene(unsigned modes) {
+  return std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm" +
+         " --set \"Chain/number of beads=5\"" +
+         " --set \"Prestress/3D/cells per contact radius=1\"" +
+         " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
+         " --set \"Prestress/3D/Lifetime/end time=2e-6\"" +
+         " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"" +
+         " --set \"Prestress/3D/Lifetime/unstable mode=true\"" +
+         " --set \"Prestress/3D/Lifetime/unstable modes=" + std::to_string(modes) + "\"";
+}
+
 TEST(ChainRun, ThreeDimensionalUnstableModeOfAChainPastBuckling) {
   const fs::path out = fs::temp_directory_path() / "airgrain_chain_run_3d_unstable_mode_test";
   fs::remove_all(out);
-  const std::string scene = std::string(AIRGRAIN_SOURCE_DIR) + "/cases/chain_3d_lifetime.prm";
-  ASSERT_EQ(run(scene + " --output " + out.string() + " --set \"Chain/number of beads=5\"" +
-                " --set \"Prestress/3D/cells per contact radius=1\"" +
-                " --set \"Prestress/3D/Lifetime/time step=1e-6\"" +
-                " --set \"Prestress/3D/Lifetime/end time=2e-6\"" +
-                " --set \"Prestress/3D/Lifetime/compare with rigid beads=false\"" +
-                " --set \"Prestress/3D/Lifetime/unstable mode=true\""),
-            0);
+  ASSERT_EQ(run(unstable_mode_scene(1) + " --output " + out.string()), 0);
   const fs::path json = out / "run.json";
   EXPECT_EQ(json_figure(json, "3d_lifetime_static_negative_curvature"), 1);
   EXPECT_EQ(json_figure(json, "3d_lifetime_static_positive_definite"), 0);
@@ -472,6 +476,42 @@ TEST(ChainRun, ThreeDimensionalLifetimeMarchOnTwoMpiRanksResumes) {
   expect_same_march(a, b);
   fs::remove_all(serial);
   fs::remove_all(piece);
+}
+
+// The unstable modes (LOBPCG, docs/chain.md §8j) on two MPI ranks: the products are distributed
+// by rows and the vectors replicated, so every rank runs the same iteration and rank 0 reports
+// the serial run's modes. Only the order of the sums in the distributed products differs, so the
+// eigenvalues agree to far below LOBPCG's residual (1e-6; the eigenvalue's error is of the order
+// of its square).
+TEST(ChainRun, ThreeDimensionalUnstableModesOnTwoMpiRanks) {
+  const fs::path serial = fs::temp_directory_path() / "airgrain_chain_run_3d_modes_serial_test";
+  const fs::path ranks = fs::temp_directory_path() / "airgrain_chain_run_3d_modes_mpi_test";
+  fs::remove_all(serial);
+  fs::remove_all(ranks);
+  ASSERT_EQ(run(unstable_mode_scene(2) + " --output " + serial.string()), 0);
+  ASSERT_EQ(mpi_run(unstable_mode_scene(2) + " --output " + ranks.string()), 0);
+  EXPECT_EQ(json_figure(ranks / "run.json", "3d_mpi_ranks"), 2);
+  EXPECT_EQ(json_figure(ranks / "run.json", "3d_lifetime_unstable_modes_converged"), 1);
+  for (const char* key : {"3d_lifetime_unstable_mode_eigenvalue_per_s2",
+                          "3d_lifetime_unstable_mode_2_eigenvalue_per_s2"}) {
+    const double a = json_figure(serial / "run.json", key),
+                 b = json_figure(ranks / "run.json", key);
+    EXPECT_NEAR(b, a, 1e-8 * std::abs(a)) << key;
+  }
+  const auto a = csv_rows(serial / "unstable_mode_3d.csv"),
+             b = csv_rows(ranks / "unstable_mode_3d.csv");
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(b.size(), a.size());
+  // a mode's sign is arbitrary: compare up to it (the shape to LOBPCG's residual)
+  for (std::size_t c = 1; c < 3; ++c) {
+    double dot = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) dot += a[i][c] * b[i][c];
+    const double sign = dot < 0 ? -1.0 : 1.0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_NEAR(sign * b[i][c], a[i][c], 1e-5) << "bead " << i + 1 << ", column " << c;
+  }
+  fs::remove_all(serial);
+  fs::remove_all(ranks);
 }
 #endif
 
