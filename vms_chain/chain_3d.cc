@@ -139,12 +139,12 @@ struct ContactPair {
 // of negative curvature, then T r_j for vectors r_j with entries uniform in [-1, 1] from a fixed
 // seed (the same on every MPI rank; smooth after the AMG V-cycle T). Not the air load, T f: it
 // has the load's symmetry, as CG's direction has, and the modes of the other symmetry (the S of
-// docs/chain.md Sec. 8i) then come in by rounding only (a block of two from the two took 5 000
-// iterations on the 7-bead chain, where CG's direction and T r took 171). lowest_modes zeroes
-// their constrained entries.
+// docs/chain.md Sec. 8i) then come in by rounding only (a block of two from the two had not
+// converged in 5 000 iterations on the 7-bead chain; CG's direction and one T r took 3 042).
+// lowest_modes zeroes their constrained entries.
 //
 // The block holds two more than the modes wanted: with them one mode of the 7-bead chain (h =
-// a/1.5) took 171 iterations in a block of three, 646 alone, and two 117 in a block of four,
+// a/1.5) took 179 iterations in a block of three, 646 alone, and two 116 in a block of four,
 // 3 042 in a block of two (docs/chain.md Sec. 8j).
 constexpr unsigned unstable_mode_guards = 2;
 template <typename Preconditioner>
