@@ -84,8 +84,8 @@ struct Chain3dMarchSettings {
   double newmark_gamma = 0.6;                               // >= 1/2; beta = (gamma + 1/2)^2 / 4
   bool geometric_stiffness = true; // false: K alone (the chain without the prestress's P-Delta)
   // where K + K_G is not positive definite: also find its fastest unstable modes (LOBPCG on
-  // (K + K_G, M), lowest_mode.h; 1 500 to 4 000 AMG-preconditioned iterations at 7 to 11 beads
-  // with a block of one, more than the march's setup, so it is asked for)
+  // (K + K_G, M), lowest_mode.h; about 180 block iterations for one mode at 7 beads, 4 700 for
+  // three at 11 (docs/chain.md Sec. 8j), more than the march's setup, so it is asked for)
   bool unstable_mode = false;
   // how many of the lowest modes LOBPCG finds (its block holds two more: chain_3d.cc); the first
   // guesses are CG's direction and fixed-seed random vectors

@@ -349,8 +349,8 @@ void ChainParameters::declare(ParameterHandler& prm) {
                     "curvature), also find the fastest unstable mode of the frozen-contact chain "
                     "by LOBPCG on (K + K_G, M), whatever its shape: its growth rate "
                     "sqrt(-lambda_min) and every bead's deflection in it (run.json, "
-                    "unstable_mode_3d.csv; 1500 to 4000 AMG-preconditioned iterations at 7 to 11 "
-                    "beads, docs/chain.md Sec. 8i)");
+                    "unstable_mode_3d.csv; about 180 AMG-preconditioned block iterations for "
+                    "one mode at 7 beads, 4700 for three at 11, docs/chain.md Sec. 8i, 8j)");
   prm.declare_entry("unstable modes", "1", Patterns::Integer(1, 16),
                     "with unstable mode = true: how many of the lowest modes of (K + K_G, M) "
                     "LOBPCG finds (1: the fastest). Its block holds two more, from fixed-seed "
